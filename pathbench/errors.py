@@ -1,0 +1,35 @@
+"""Exceptions pathbench raises on bad input. Each message names what was wrong and what was expected."""
+
+from __future__ import annotations
+
+
+class PathbenchError(Exception):
+    """Base class of every error pathbench raises on purpose."""
+
+
+class MapFormatError(PathbenchError, ValueError):
+    """A .map or .scen file does not follow the MovingAI format.
+
+    The message starts with ``file:line:`` so editors and terminals can jump to it.
+    """
+
+    def __init__(self, path: object, line: int | None, message: str):
+        self.path = str(path)
+        self.line = line
+        where = f"{self.path}:{line}" if line is not None else self.path
+        super().__init__(f"{where}: {message}")
+
+
+class ParameterError(PathbenchError, ValueError):
+    """A planner parameter is unknown or outside its allowed range."""
+
+
+class UnknownPlannerError(PathbenchError, KeyError):
+    """No planner is registered under the requested name."""
+
+    def __str__(self) -> str:  # KeyError would wrap the message in quotes
+        return str(self.args[0])
+
+
+class InvalidQueryError(PathbenchError, ValueError):
+    """A start or goal point is outside the map or inside a blocked cell."""

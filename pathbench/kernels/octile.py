@@ -1,0 +1,55 @@
+"""8-connected grid moves with the no-corner-cutting rule, and the octile distance."""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+SQRT2 = math.sqrt(2.0)
+# Neighbour offsets: 4 straight moves first, then 4 diagonals.
+DX = np.array([1, 0, -1, 0, 1, -1, -1, 1], dtype=np.int64)
+DY = np.array([0, 1, 0, -1, 1, 1, -1, -1], dtype=np.int64)
+COST = np.array([1.0, 1.0, 1.0, 1.0, SQRT2, SQRT2, SQRT2, SQRT2])
+
+
+@nb.njit(cache=True, inline="always")
+def octile(x0: int, y0: int, x1: int, y1: int) -> float:
+    """Octile distance between two cells."""
+    dx = abs(x1 - x0)
+    dy = abs(y1 - y0)
+    return (max(dx, dy) - min(dx, dy)) + SQRT2 * min(dx, dy)
+
+
+@nb.njit(cache=True, inline="always")
+def free(occ: np.ndarray, x: int, y: int) -> bool:
+    """True for a cell inside the map that is not blocked."""
+    return 0 <= x < occ.shape[1] and 0 <= y < occ.shape[0] and not occ[y, x]
+
+
+@nb.njit(cache=True, inline="always")
+def move_allowed(occ: np.ndarray, x: int, y: int, dx: int, dy: int) -> bool:
+    """Can the robot step from free cell (x, y) by (dx, dy)? Diagonals need both side cells free."""
+    if not free(occ, x + dx, y + dy):
+        return False
+    if dx != 0 and dy != 0:
+        return free(occ, x + dx, y) and free(occ, x, y + dy)
+    return True
+
+
+@nb.njit(cache=True)
+def trace_back(parent: np.ndarray, goal: int, width: int) -> np.ndarray:
+    """Cells (k x 2, columns x, y) from the root of ``parent`` to ``goal``."""
+    n = 1
+    node = goal
+    while parent[node] != node:
+        node = parent[node]
+        n += 1
+    cells = np.empty((n, 2), np.int64)
+    node = goal
+    for i in range(n - 1, -1, -1):
+        cells[i, 0] = node % width
+        cells[i, 1] = node // width
+        node = parent[node]
+    return cells

@@ -1,0 +1,122 @@
+"""The planner contract: keyword hyperparameters in, ``plan(grid, start, goal, rng)`` out.
+
+Subclasses implement ``_plan``; the base class checks the query, measures the path and
+runs the one validator, so no planner can report success with an invalid path.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+import numpy as np
+
+from pathbench.grid import Grid
+from pathbench.planners.params import Param, resolve_params
+from pathbench.validation import validate_path
+
+EMPTY_PATH = np.zeros((0, 2))
+
+
+@dataclass
+class PlanResult:
+    """What a planner returns. ``path`` is N x 2 world coordinates from start to goal.
+
+    ``status`` is ``ok``, ``no_path`` (the planner found none) or ``invalid`` (it returned
+    a path the validator rejected; ``info['invalid']`` says why).
+    """
+
+    success: bool
+    path: np.ndarray = field(default_factory=lambda: EMPTY_PATH.copy())
+    length: float = float("inf")
+    expansions: int = 0
+    iterations: int = 0
+    convergence: np.ndarray | None = None
+    status: str = "ok"
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def failure(cls, expansions: int = 0, iterations: int = 0, **info: Any) -> PlanResult:
+        """A result for a query the planner could not solve."""
+        return cls(success=False, expansions=expansions, iterations=iterations,
+                   status="no_path", info=dict(info))
+
+
+def path_length(path: np.ndarray) -> float:
+    """Euclidean length of a polyline."""
+    if len(path) < 2:
+        return 0.0
+    return float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+
+
+def tidy_path(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Put the exact start and goal at the ends and drop repeated consecutive points."""
+    p = np.vstack([start, np.asarray(points, dtype=float).reshape(-1, 2), goal])
+    keep = np.ones(len(p), dtype=bool)
+    keep[1:] = np.any(np.abs(np.diff(p, axis=0)) > 1e-12, axis=1)
+    out = p[keep]
+    if len(out) == 1:  # start == goal
+        out = np.vstack([out, out])
+    return out
+
+
+class Planner(ABC):
+    """Base class of every planner. Register a subclass with ``@register("name")``.
+
+    Class attributes describe the planner: ``param_spec`` its hyperparameters,
+    ``movement`` the path model (``octile`` grid moves, ``any_angle`` or ``continuous``),
+    ``stochastic`` whether it uses ``rng``.
+    """
+
+    name: ClassVar[str] = ""
+    param_spec: ClassVar[Mapping[str, Param]] = {}
+    movement: ClassVar[str] = "octile"
+    stochastic: ClassVar[bool] = False
+
+    def __init__(self, **params: Any) -> None:
+        owner = self.name or type(self).__name__
+        self.params: Mapping[str, Any] = MappingProxyType(resolve_params(owner, self.param_spec, params))
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
+        return f"{type(self).__name__}({args})"
+
+    def plan(self, grid: Grid, start: Any, goal: Any,
+             rng: np.random.Generator | int | None = None) -> PlanResult:
+        """Plan from ``start`` to ``goal`` (world coordinates) on ``grid``.
+
+        ``rng`` is a numpy Generator or a seed; stochastic planners draw every random
+        number from it, so the same seed gives the same result in any process.
+        """
+        s = grid.check_point(start, "start")
+        g = grid.check_point(goal, "goal")
+        generator = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        result = self._plan(grid, s, g, generator)
+        result.info.setdefault("movement", self.movement)
+        if not result.success:
+            result.path, result.length = EMPTY_PATH.copy(), float("inf")
+            if result.status == "ok":
+                result.status = "no_path"
+            return result
+        result.path = np.asarray(result.path, dtype=float)
+        check = validate_path(grid, result.path, s, g)
+        if not check:
+            result.info["invalid"] = check.reason
+            result.success, result.status = False, "invalid"
+            result.length = float("inf")
+            return result
+        result.length = path_length(result.path)
+        return result
+
+    @abstractmethod
+    def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
+              rng: np.random.Generator) -> PlanResult:
+        """Solve one query; ``start`` and ``goal`` are already checked to be free."""
+
+    def warmup(self) -> None:
+        """Compile this planner's numba kernels (one tiny query) so timing excludes JIT."""
+        grid = Grid(np.zeros((4, 4), dtype=bool), id="warmup")
+        self.plan(grid, (0.5, 0.5), (3.5, 2.5), rng=0)
