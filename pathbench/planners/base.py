@@ -26,7 +26,8 @@ class PlanResult:
     """What a planner returns. ``path`` is N x 2 world coordinates from start to goal.
 
     ``status`` is ``ok``, ``no_path`` (the planner found none) or ``invalid`` (it returned
-    a path the validator rejected; ``info['invalid']`` says why).
+    a path the validator rejected; ``info['invalid']`` says why and
+    ``info['invalid_path']`` keeps the rejected path).
     """
 
     success: bool
@@ -68,13 +69,15 @@ class Planner(ABC):
 
     Class attributes describe the planner: ``param_spec`` its hyperparameters,
     ``movement`` the path model (``octile`` grid moves, ``any_angle`` or ``continuous``),
-    ``stochastic`` whether it uses ``rng``.
+    ``stochastic`` whether it uses ``rng``, ``env_kinds`` the kinds of environment it
+    applies to (a local-only planner leaves out ``static``).
     """
 
     name: ClassVar[str] = ""
     param_spec: ClassVar[Mapping[str, Param]] = {}
     movement: ClassVar[str] = "octile"
     stochastic: ClassVar[bool] = False
+    env_kinds: ClassVar[tuple[str, ...]] = ("static", "dynamic")
 
     def __init__(self, **params: Any) -> None:
         owner = self.name or type(self).__name__
@@ -105,8 +108,9 @@ class Planner(ABC):
         check = validate_path(grid, result.path, s, g)
         if not check:
             result.info["invalid"] = check.reason
+            result.info["invalid_path"] = result.path
             result.success, result.status = False, "invalid"
-            result.length = float("inf")
+            result.path, result.length = EMPTY_PATH.copy(), float("inf")
             return result
         result.length = path_length(result.path)
         return result

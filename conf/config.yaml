@@ -1,0 +1,24 @@
+# pathbench's primary config: one planner on one env. A comma list (or `all`) sweeps.
+#   pathbench planner=astar env=env1
+#   pathbench -m planner=all env=env1,env2
+defaults:
+  - _self_
+  - planner: astar
+  - env: env1
+  - runner: local
+  - experiment: null
+  - override hydra/launcher: joblib
+
+seed: 0  # base seed; every trial's random streams derive from it (pathbench/seeding.py)
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}_${planner.name}_${env.name}
+  callbacks:
+    summary:
+      _target_: pathbench.hydra_callbacks.SweepSummary
+  job:
+    chdir: false

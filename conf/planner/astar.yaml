@@ -1,0 +1,3 @@
+# astar: see pathbench/planners for its docstring. No hyperparameters.
+name: astar
+params: {}

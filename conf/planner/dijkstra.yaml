@@ -1,0 +1,3 @@
+# dijkstra: see pathbench/planners for its docstring. No hyperparameters.
+name: dijkstra
+params: {}

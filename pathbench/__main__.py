@@ -1,0 +1,5 @@
+"""``python -m pathbench`` is the ``pathbench`` command."""
+
+from pathbench.cli import main
+
+main()

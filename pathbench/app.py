@@ -1,0 +1,83 @@
+"""One Hydra job: a planner on an env, every scenario x ``runner.trials`` seeded trials.
+
+Writes the job folder's trials.parquet (extended as trials finish) and resolved_config.yaml;
+trials that any job of the sweep already recorded are skipped (resume).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from pathbench.planners.registry import planner_class
+from pathbench.results import TrialStore, done_keys, load_sweep
+from pathbench.runner import expand_trials, run_trials
+
+
+def inner_jobs(requested: Any, concurrent_jobs: int) -> int:
+    """Trial workers for one job: ``auto`` shares the cores among the jobs running at once."""
+    cores = os.cpu_count() or 1
+    if requested in (None, "auto"):
+        return max(1, cores // max(1, concurrent_jobs))
+    n = int(requested)
+    return cores if n == -1 else max(1, n)
+
+
+def _concurrent_jobs() -> int:
+    """How many Hydra jobs run side by side (the joblib launcher's n_jobs in a multirun)."""
+    from hydra.core.hydra_config import HydraConfig
+
+    if not HydraConfig.initialized():
+        return 1
+    hc = HydraConfig.get()
+    if str(hc.mode) != "RunMode.MULTIRUN":
+        return 1
+    n = OmegaConf.select(hc, "launcher.n_jobs", default=1)
+    return (os.cpu_count() or 1) if n in (None, -1) else max(1, int(n))
+
+
+def _progress(total: int, label: str, enabled: bool) -> Any:
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=label, unit="trial", disable=None if enabled else True,
+                leave=False, file=sys.stderr)
+
+
+def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Path | None:
+    """Run one job into ``out_dir``; returns its trials.parquet, or None if the planner does not apply."""
+    env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
+    params = OmegaConf.to_container(cfg.planner.params, resolve=True) or {}
+    cls = planner_class(str(cfg.planner.name))
+    kind = str(env_cfg.get("kind", "static"))
+    if kind not in cls.env_kinds:
+        print(f"skip: planner {cls.name!r} does not apply to {kind} env {env_cfg['name']!r} "
+              f"(it runs on: {', '.join(cls.env_kinds)})")
+        return None
+    run = cfg.runner
+    specs = expand_trials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
+                          timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
+                          compute_anyangle=bool(run.anyangle_reference))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "resolved_config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    store = TrialStore(out_dir)
+    root = sweep_dir if sweep_dir is not None else out_dir
+    try:
+        done = done_keys(load_sweep(root))
+    except FileNotFoundError:
+        done = set()
+    todo = [s for s in specs if s.key not in done]
+    label = f"{cls.name}@{env_cfg['name']}"
+    n_jobs = inner_jobs(run.n_jobs, _concurrent_jobs())
+    with _progress(len(todo), label, bool(run.progress)) as bar:
+        run_trials(todo, n_jobs=n_jobs, backend=str(run.backend), scheduler=run.scheduler,
+                   on_records=store.add, progress=bar.update)
+    path = store.flush()
+    frame = store.frame()
+    ok = int((frame["status"] == "ok").sum())
+    print(f"{label}: {len(todo)} trials run, {len(specs) - len(todo)} already recorded; "
+          f"{ok}/{len(frame)} ok -> {path}")
+    return path

@@ -1,0 +1,136 @@
+"""Environments a run can name: the paper's maps, MovingAI benchmarks, seeded generators.
+
+An env config (conf/env/*.yaml) has a ``source`` and the fields that source needs; it
+becomes an :class:`Environment`, a named list of queries (one per scenario).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pathbench.errors import PathbenchError
+from pathbench.grid import Grid
+
+
+class EnvConfigError(PathbenchError, ValueError):
+    """An env config names a missing file, an unknown source, or a bad selection."""
+
+
+@dataclass(frozen=True, eq=False)
+class Query:
+    """One start/goal problem on one map."""
+
+    scenario_id: int
+    grid: Grid
+    start: np.ndarray
+    goal: np.ndarray
+    bucket: int | None = None
+    optimal_length: float | None = None  # a published octile optimum (MovingAI), if any
+
+
+@dataclass(frozen=True, eq=False)
+class Environment:
+    """A named set of queries. ``kind`` is ``static`` or ``dynamic``."""
+
+    name: str
+    kind: str
+    queries: tuple[Query, ...]
+
+
+def _paper(cfg: Mapping[str, Any]) -> list[Query]:
+    from pathbench.maps import paper
+
+    builders = {"env1": paper.env1, "env2": paper.env2}
+    name = cfg.get("map", cfg["name"])
+    if name not in builders:
+        raise EnvConfigError(f"env {cfg['name']!r}: env.map = {name!r} is not a paper environment; "
+                             f"expected one of {', '.join(map(repr, builders))}")
+    env = builders[name]()
+    return [Query(0, env.grid, np.asarray(env.start, float), np.asarray(env.goal, float))]
+
+
+def _select(cfg: Mapping[str, Any], scenarios: list[Query]) -> list[Query]:
+    """Apply ``select`` (all, first N, a bucket range, or a seeded sample) to an env's queries."""
+    sel = dict(cfg.get("select") or {})
+    mode = sel.get("mode", "all")
+    if mode == "all":
+        return scenarios
+    if mode == "first":
+        return scenarios[: int(sel["n"])]
+    if mode == "buckets":
+        lo, hi = (int(b) for b in sel["buckets"])
+        return [s for s in scenarios if s.bucket is not None and lo <= s.bucket <= hi]
+    if mode == "sample":
+        n = min(int(sel["n"]), len(scenarios))
+        idx = np.sort(np.random.default_rng(int(sel.get("seed", 0))).choice(len(scenarios), n, replace=False))
+        return [scenarios[i] for i in idx]
+    raise EnvConfigError(f"env {cfg['name']!r}: env.select.mode = {mode!r} is not allowed; "
+                         f"expected one of 'all', 'first', 'buckets', 'sample'")
+
+
+def _existing(cfg: Mapping[str, Any], key: str) -> Path:
+    value = cfg.get(key)
+    if value in (None, "", "???"):
+        raise EnvConfigError(f"env {cfg['name']!r}: env.{key} is required (a path to a MovingAI "
+                             f"{'.map' if key == 'map' else '.scen'} file)")
+    path = Path(str(value)).expanduser()
+    if not path.is_file():
+        raise EnvConfigError(f"env {cfg['name']!r}: env.{key} = {str(value)!r}: no such file")
+    return path
+
+
+def _movingai(cfg: Mapping[str, Any]) -> list[Query]:
+    from pathbench.maps.movingai import load_map, load_scenarios
+
+    grid = load_map(_existing(cfg, "map"))
+    scenarios = load_scenarios(_existing(cfg, "scen"), grid=grid)
+    return [Query(s.index, grid, s.start, s.goal, s.bucket, s.optimal_length) for s in scenarios]
+
+
+def _generator(cfg: Mapping[str, Any]) -> list[Query]:
+    from pathbench.maps.generators import generate
+
+    params = dict(cfg.get("params") or {})
+    first = int(cfg.get("first_seed", 0))
+    queries = []
+    for seed in range(first, first + int(cfg.get("n_maps", 1))):
+        m = generate(str(cfg["generator"]), seed=seed, **params)
+        queries.append(Query(seed, m.grid, np.asarray(m.start, float), np.asarray(m.goal, float)))
+    return queries
+
+
+SOURCES: dict[str, Callable[[Mapping[str, Any]], list[Query]]] = {
+    "paper": _paper,
+    "movingai": _movingai,
+    "generator": _generator,
+}
+
+
+@functools.lru_cache(maxsize=16)
+def _build_cached(cfg_json: str) -> Environment:
+    cfg = json.loads(cfg_json)
+    source = cfg.get("source")
+    if source not in SOURCES:
+        raise EnvConfigError(f"env {cfg.get('name')!r}: env.source = {source!r} is not allowed; "
+                             f"expected one of {', '.join(map(repr, SOURCES))}")
+    queries = _select(cfg, SOURCES[source](cfg))
+    if not queries:
+        raise EnvConfigError(f"env {cfg['name']!r}: the scenario selection {cfg.get('select')} is empty")
+    return Environment(str(cfg["name"]), str(cfg.get("kind", "static")), tuple(queries))
+
+
+def canonical_json(cfg: Mapping[str, Any]) -> str:
+    """Key order and spacing fixed, so equal configs give equal strings (and hashes)."""
+    return json.dumps(cfg, sort_keys=True, separators=(",", ":"), default=str)
+
+
+def build_environment(cfg: Mapping[str, Any]) -> Environment:
+    """The environment an env config describes (cached per process: workers build it once)."""
+    return _build_cached(canonical_json(cfg))

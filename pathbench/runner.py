@@ -1,0 +1,246 @@
+"""Expand a (planner, env) job into seeded trials and run them in parallel through joblib.
+
+Finished records reach ``on_records`` as they arrive, so a killed run keeps what it
+finished. A worker that dies is pinned to the trial it was running (recorded as
+``crashed``), a trial stuck past its limit is ended by a watchdog (``timeout``), and the
+rest goes on.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import signal
+import tempfile
+import threading
+import time
+from collections.abc import Callable, Iterable, Mapping
+from contextlib import nullcontext
+from pathlib import Path
+from typing import Any
+
+import joblib
+
+from pathbench.envs import Environment, build_environment, canonical_json
+from pathbench.planners.base import Planner
+from pathbench.seeding import env_seed, trial_seed
+from pathbench.trial import TrialSpec, base_record, run_trial
+
+# Any-angle optima are exact but cost a visibility-graph search; skip them on large maps.
+ANYANGLE_MAX_CELLS = 128 * 128
+_WATCHDOG_GRACE_S = 2.0
+
+
+def config_hash(planner: str, params: Mapping[str, Any], env_cfg: Mapping[str, Any]) -> str:
+    """Short stable hash of what defines a job's results (planner, its parameters, the env)."""
+    text = canonical_json({"planner": planner, "params": dict(params), "env": dict(env_cfg)})
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, float]]:
+    """(octile optimum, any-angle optimum) per query; published optima are used when known."""
+    from pathbench.reference import anyangle_optimum, octile_optimum
+
+    out = []
+    for q in env.queries:
+        octile = q.optimal_length if q.optimal_length is not None else octile_optimum(q.grid, q.start, q.goal)
+        small = q.grid.width * q.grid.height <= ANYANGLE_MAX_CELLS
+        anyangle = anyangle_optimum(q.grid, q.start, q.goal) if compute_anyangle and small else math.nan
+        out.append((float(octile), float(anyangle)))
+    return out
+
+
+def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
+                  trials: int, base_seed: int = 0, timeout_s: float | None = None,
+                  save_paths: bool = True, compute_anyangle: bool = True) -> list[TrialSpec]:
+    """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity."""
+    planner_cls(**params)  # validate the parameters before any trial starts
+    env = build_environment(env_cfg)
+    name = planner_cls.name
+    digest = config_hash(name, params, env_cfg)
+    refs = _references(env, compute_anyangle)
+    params_json = json.dumps(dict(params), sort_keys=True)
+    env_json = canonical_json(env_cfg)
+    return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json, env=env.name,
+                      env_json=env_json, query_index=i, scenario_id=q.scenario_id, trial=t,
+                      seed=trial_seed(base_seed, name, env.name, q.scenario_id, t),
+                      env_seed=env_seed(base_seed, env.name, q.scenario_id, t),
+                      config_hash=digest, timeout_s=timeout_s, save_paths=save_paths,
+                      optimal_length=refs[i][0], optimal_anyangle=refs[i][1])
+            for i, q in enumerate(env.queries) for t in range(trials)]
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class _Watchdog(threading.Thread):
+    """Kills local workers whose in-flight trial ran past the limit (plus a grace period)."""
+
+    def __init__(self, inflight: Path, limit_s: float):
+        super().__init__(daemon=True)
+        self.inflight, self.limit_s = inflight, limit_s
+        self.killed: dict[tuple, float] = {}
+        self._stop_event = threading.Event()
+
+    def run(self) -> None:
+        while not self._stop_event.wait(0.25):
+            for marker in self.inflight.iterdir():
+                try:
+                    note = json.loads(marker.read_text())
+                except (OSError, ValueError):
+                    continue
+                elapsed = time.time() - note["started"]
+                if elapsed > self.limit_s + _WATCHDOG_GRACE_S:
+                    self.killed[tuple(note["key"])] = elapsed
+                    try:
+                        os.kill(int(marker.name), signal.SIGKILL)
+                    except (ProcessLookupError, ValueError):
+                        pass
+                    marker.unlink(missing_ok=True)
+
+    def stop(self) -> None:
+        self._stop_event.set()
+
+
+def _dead_workers_trials(inflight: Path) -> list[tuple]:
+    """Keys of trials whose worker process no longer exists (it crashed while running them)."""
+    keys = []
+    for marker in inflight.iterdir():
+        if marker.name.isdigit() and not _pid_alive(int(marker.name)):
+            try:
+                keys.append(tuple(json.loads(marker.read_text())["key"]))
+            except (OSError, ValueError):
+                pass
+            marker.unlink(missing_ok=True)
+    return keys
+
+
+def _parallel_context(backend: str, scheduler: str | None) -> Any:
+    if backend != "dask":
+        return nullcontext()
+    from dask.distributed import Client
+
+    client = Client(scheduler) if scheduler else Client(processes=False)
+    return _DaskContext(client)
+
+
+class _DaskContext:
+    """Runs joblib on a dask cluster for the duration of a ``with`` block."""
+
+    def __init__(self, client: Any):
+        self.client = client
+        self._config = joblib.parallel_config(backend="dask")
+
+    def __enter__(self) -> None:
+        self._config.__enter__()
+
+    def __exit__(self, *exc: Any) -> None:
+        self._config.__exit__(*exc)
+        self.client.close()
+
+
+def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loky",
+               scheduler: str | None = None,
+               on_records: Callable[[list[dict[str, Any]]], None] | None = None,
+               progress: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
+    """Run trials and return their records (in no particular order).
+
+    ``backend``: ``loky`` (local processes, with crash and hang protection), ``threading``,
+    ``sequential`` (this process) or ``dask`` (a cluster at ``scheduler``; time limits are
+    then enforced only inside Python code). ``on_records`` gets each batch of finished
+    records; ``progress`` the number just finished.
+    """
+    pending = {s.key: s for s in specs}
+    records: list[dict[str, Any]] = []
+    local = backend == "loky"
+    with tempfile.TemporaryDirectory(prefix="pathbench-inflight-") as tmp:
+        inflight = Path(tmp)
+        limits = [s.timeout_s for s in pending.values() if s.timeout_s]
+        watchdog = _Watchdog(inflight, max(limits)) if local and limits else None
+        if watchdog:
+            watchdog.start()
+        try:
+            while pending:
+                batch = [_with_inflight(s, inflight if local else None) for s in pending.values()]
+                done = _run_batch(batch, n_jobs, backend, scheduler, pending, records, on_records, progress)
+                if done:
+                    break
+                lost = _dead_workers_trials(inflight) if local else []
+                killed = watchdog.killed if watchdog else {}
+                if not lost and not killed:  # cannot tell which trial broke the pool
+                    lost = [next(iter(pending))]
+                failed = []
+                for key in set(lost) | set(killed):
+                    spec = pending.pop(key, None)
+                    if spec is None:
+                        continue
+                    if key in killed:
+                        failed.append(base_record(spec, "timeout", f"trial exceeded runner.timeout_s = "
+                                                  f"{spec.timeout_s:g} s; its worker was ended"))
+                    else:
+                        failed.append(base_record(spec, "crashed", "the worker process died while "
+                                                  "running this trial"))
+                if watchdog:
+                    watchdog.killed.clear()
+                _deliver(failed, records, on_records, progress)
+        finally:
+            if watchdog:
+                watchdog.stop()
+    return records
+
+
+def _with_inflight(spec: TrialSpec, inflight: Path | None) -> TrialSpec:
+    from dataclasses import replace
+
+    return replace(spec, inflight_dir=str(inflight) if inflight else None)
+
+
+def _deliver(new: list[dict[str, Any]], records: list[dict[str, Any]],
+             on_records: Callable | None, progress: Callable | None) -> None:
+    if not new:
+        return
+    records.extend(new)
+    if on_records:
+        on_records(new)
+    if progress:
+        progress(len(new))
+
+
+def _run_batch(batch: list[TrialSpec], n_jobs: int, backend: str, scheduler: str | None,
+               pending: dict, records: list, on_records: Callable | None,
+               progress: Callable | None) -> bool:
+    """Run ``batch``; True when all finished, False when a worker died part-way."""
+    from joblib.externals.loky.process_executor import TerminatedWorkerError
+
+    if backend == "sequential" or (n_jobs == 1 and backend == "threading"):
+        for spec in batch:
+            rec = run_trial(spec)
+            pending.pop(spec.key, None)
+            _deliver([rec], records, on_records, progress)
+        return True
+    jl_backend = None if backend == "dask" else backend
+    with _parallel_context(backend, scheduler):
+        parallel = joblib.Parallel(n_jobs=n_jobs, backend=jl_backend, return_as="generator_unordered")
+        try:
+            chunk: list[dict[str, Any]] = []
+            last = time.monotonic()
+            for rec in parallel(joblib.delayed(run_trial)(s) for s in batch):
+                pending.pop((rec["config_hash"], rec["scenario_id"], rec["trial"], rec["seed"]), None)
+                chunk.append(rec)
+                if time.monotonic() - last > 0.2 or len(chunk) >= 256:
+                    _deliver(chunk, records, on_records, progress)
+                    chunk, last = [], time.monotonic()
+            _deliver(chunk, records, on_records, progress)
+        except TerminatedWorkerError:
+            _deliver(chunk, records, on_records, progress)
+            return False
+    return True

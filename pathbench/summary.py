@@ -1,0 +1,36 @@
+"""The end-of-run summary: one row per env x planner, failures counted, never dropped."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from pathbench.tables import to_markdown
+
+
+def summarize(trials: pd.DataFrame) -> pd.DataFrame:
+    """env, planner, trials, success rate, mean/std length (successes), mean time, failures by status."""
+    rows = []
+    for (env, planner), g in trials.groupby(["env", "planner"], sort=True):
+        ok = g[g["success"].astype(bool)]
+        failures = g.loc[g["status"] != "ok", "status"].value_counts().sort_index()
+        rows.append({
+            "env": env, "planner": planner, "trials": len(g),
+            "success_rate": ok.shape[0] / len(g),
+            "mean_length": ok["length"].mean() if len(ok) else float("nan"),
+            "std_length": ok["length"].std(ddof=1) if len(ok) > 1 else float("nan"),
+            "mean_time_s": g["time_s"].mean(),
+            "failures": ", ".join(f"{s} {n}" for s, n in failures.items()) or "none",
+        })
+    return pd.DataFrame(rows)
+
+
+def write_summary(trials: pd.DataFrame, directory: str | Path) -> tuple[pd.DataFrame, str]:
+    """Write summary.md and summary.csv into ``directory``; return the table and its Markdown."""
+    table = summarize(trials)
+    text = to_markdown(table, floatfmt=".4g")
+    out = Path(directory)
+    (out / "summary.md").write_text(text)
+    table.to_csv(out / "summary.csv", index=False)
+    return table, text

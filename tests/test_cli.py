@@ -1,0 +1,155 @@
+"""The pathbench command end to end: configs compose, sweeps write parquet, resume, bad input."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+import pathbench as pb
+from pathbench.cli import config_dir, expand_arguments, group_options
+from pathbench.planners import planner_class
+from pathbench.results import load_sweep
+
+
+def pathbench_cli(*args: str, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
+    """Run ``python -m pathbench ARGS`` (the console script's code) in a fresh process."""
+    full_env = {**os.environ, **(env or {})}
+    return subprocess.run([sys.executable, "-m", "pathbench", *args], cwd=cwd, env=full_env,
+                          capture_output=True, text=True, timeout=600)
+
+
+def _options(group: str) -> list[str]:
+    return sorted(p.stem for p in (config_dir() / group).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("planner", _options("planner"))
+@pytest.mark.parametrize("env", _options("env"))
+def test_every_planner_and_env_config_composes(planner, env):
+    with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
+        cfg = compose("config", overrides=[f"planner={planner}", f"env={env}"])
+    assert cfg.planner.name == planner and cfg.env.name == env
+    assert cfg.env.source in ("paper", "movingai", "generator")
+
+
+@pytest.mark.parametrize("group", ["runner", "experiment"])
+def test_every_runner_and_experiment_config_composes(group):
+    overrides = {"runner": ["runner.scheduler=tcp://127.0.0.1:1"], "experiment": []}[group]
+    for option in _options(group):
+        with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
+            cfg = compose("config", overrides=[f"{group}={option}", *overrides], return_hydra_config=True)
+        assert cfg.runner.trials >= 1
+
+
+def test_slurm_launcher_config_composes():
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
+    with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
+        cfg = compose("config", overrides=["hydra/launcher=slurm"], return_hydra_config=True)
+    assert cfg.hydra.launcher._target_.endswith("SlurmLauncher")
+    assert cfg.hydra.launcher.cpus_per_task == 8
+
+
+@pytest.mark.parametrize("planner", _options("planner"))
+def test_planner_yaml_defaults_match_the_planner(planner):
+    cls = planner_class(planner)
+    with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
+        cfg = compose("config", overrides=[f"planner={planner}"])
+    assert dict(cfg.planner.params) == {k: p.default for k, p in cls.param_spec.items()}
+
+
+def test_every_registered_planner_has_a_config():
+    assert set(pb.list_planners()) <= set(_options("planner"))
+
+
+def test_all_expands_to_every_option_and_turns_on_multirun():
+    args = expand_arguments(["planner=all", "env=env1,env2"])
+    assert args[0] == "-m"
+    assert args[1] == "planner=" + ",".join(group_options("planner"))
+    assert expand_arguments(["planner=astar"]) == ["planner=astar"]
+    assert expand_arguments(["-m", "env=all"]).count("-m") == 1
+
+
+def test_small_multirun_end_to_end_then_resume(tmp_path):
+    sweep = tmp_path / "sweep"
+    args = ["planner=astar,dijkstra", "env=movingai,random", "runner.trials=3",
+            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}", "runner.progress=false"]
+    first = pathbench_cli(*args, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    trials = load_sweep(sweep)
+    assert len(trials) == 2 * 2 * 2 * 3  # planners x envs x scenarios x trials
+    assert set(trials["status"]) == {"ok"}
+    assert trials.groupby(["planner", "env"]).size().eq(6).all()
+    assert (trials["length"] - trials["optimal_length"]).abs().max() < 1e-6
+    assert (sweep / "summary.md").read_text().count("| movingai") == 2
+    assert (sweep / "summary.csv").exists()
+    assert len(list(sweep.glob("*/resolved_config.yaml"))) == 4
+    assert "Summary of" in first.stdout
+
+    again = pathbench_cli(*args, cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout.count("0 trials run, 6 already recorded") == 4
+    assert len(load_sweep(sweep)) == len(trials)
+
+
+def test_single_run_writes_trials_and_summary(tmp_path):
+    out = tmp_path / "run"
+    res = pathbench_cli("planner=astar", "env=movingai", "runner.trials=2", "env.select.n=3",
+                        f"hydra.run.dir={out}", cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert len(load_sweep(out)) == 6
+    assert "| movingai | astar" in res.stdout
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["planner=astr"], "Could not find 'planner/astr'"),
+    (["env=env9"], "Could not find 'env/env9'"),
+    (["planner=astar", "+planner.params.n_ants=-3"], "planner 'astar' has no parameter 'n_ants'"),
+    (["env=movingai", "env.map=/no/such.map"], "env.map = '/no/such.map': no such file"),
+    (["env=movingai", "env.select.mode=most"], "env.select.mode = 'most' is not allowed"),
+    (["env=random", "env.params.density=1.5"], "density"),
+])
+def test_bad_configuration_fails_before_any_trial(tmp_path, args, message):
+    res = pathbench_cli(*args, f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
+    assert res.returncode != 0
+    assert message in res.stderr + res.stdout
+    assert not list(tmp_path.rglob("trials.parquet"))
+
+
+def test_third_party_planner_and_config_dir(tmp_path):
+    """A planner from an installed entry point, and a user config dir, with no edit to pathbench."""
+    plugin = tmp_path / "plugin"
+    (plugin / "straight_line-0.1.dist-info").mkdir(parents=True)
+    (plugin / "straight_line-0.1.dist-info" / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: straight-line\nVersion: 0.1\n")
+    (plugin / "straight_line-0.1.dist-info" / "entry_points.txt").write_text(
+        "[pathbench.planners]\nstraight_line = straight_line:StraightLine\n")
+    (plugin / "straight_line.py").write_text(textwrap.dedent('''
+        import numpy as np
+        import pathbench as pb
+
+        class StraightLine(pb.Planner):
+            """Goes straight to the goal; the validator judges it."""
+            movement = "any_angle"
+            param_spec = {"detour": pb.Param(0.0, "unused offset", low=0.0)}
+
+            def _plan(self, grid, start, goal, rng):
+                return pb.PlanResult(True, np.vstack([start, goal]))
+    '''))
+    user_conf = tmp_path / "user_conf" / "env"
+    user_conf.mkdir(parents=True)
+    (user_conf / "open_field.yaml").write_text(
+        "name: open_field\nkind: static\nsource: generator\ngenerator: uniform_random\n"
+        "params: {width: 16, height: 16, density: 0.0}\nn_maps: 2\n")
+    out = tmp_path / "run"
+    res = pathbench_cli(f"--config-dir={tmp_path / 'user_conf'}", "planner=straight_line",
+                        "env=open_field", "runner.trials=1", f"hydra.run.dir={out}",
+                        cwd=tmp_path, env={"PYTHONPATH": str(plugin)})
+    assert res.returncode == 0, res.stderr
+    trials = load_sweep(out)
+    assert set(trials["planner"]) == {"straight_line"} and set(trials["status"]) == {"ok"}
+    assert (trials["length"] <= trials["optimal_length"] + 1e-9).all()

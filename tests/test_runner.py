@@ -1,0 +1,167 @@
+"""The trial runner: seeds, records, parallel equals sequential, and faults that lose nothing."""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+
+import pathbench as pb
+from pathbench.results import SCHEMA, records_to_frame
+from pathbench.runner import expand_trials, run_trials
+from pathbench.seeding import env_seed, trial_seed
+
+TINY_ENV = {"name": "tiny", "kind": "static", "source": "generator", "generator": "uniform_random",
+            "params": {"width": 12, "height": 10, "density": 0.2}, "n_maps": 2, "first_seed": 0}
+
+
+class RandomDetour(pb.Planner):
+    """Test planner: an A* path with a random number of dummy iterations (uses rng)."""
+
+    stochastic = True
+
+    def _plan(self, grid, start, goal, rng):
+        res = pb.make("astar").plan(grid, start, goal)
+        res.iterations = int(rng.integers(0, 1_000_000))
+        return res
+
+
+class Raises(pb.Planner):
+    """Test planner that fails on trial seeds it dislikes."""
+
+    def _plan(self, grid, start, goal, rng):
+        raise RuntimeError("planner exploded")
+
+
+class Hangs(pb.Planner):
+    """Test planner stuck in Python code (the in-worker time limit stops it)."""
+
+    def _plan(self, grid, start, goal, rng):
+        time.sleep(60)
+
+
+class HangsDeaf(pb.Planner):
+    """Test planner stuck where no signal reaches it (the watchdog must end its worker)."""
+
+    def _plan(self, grid, start, goal, rng):
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
+        time.sleep(60)
+
+
+class CrashesOnce(pb.Planner):
+    """Test planner whose worker process dies on scenario 1, trial 0."""
+
+    def _plan(self, grid, start, goal, rng):
+        if rng.random() < 2 and self.params == {} and _is_doomed(rng):
+            os._exit(3)
+        return pb.make("astar").plan(grid, start, goal)
+
+    def warmup(self):
+        pass
+
+
+_DOOMED_SEED = trial_seed(0, "crashes_once", "tiny", 1, 0)
+
+
+def _is_doomed(rng: np.random.Generator) -> bool:
+    return rng.bit_generator.seed_seq.entropy == _DOOMED_SEED
+
+
+@pytest.fixture(autouse=True, scope="module")
+def test_planners():
+    names = {"random_detour": RandomDetour, "raises": Raises, "hangs": Hangs,
+             "hangs_deaf": HangsDeaf, "crashes_once": CrashesOnce}
+    for name, cls in names.items():
+        pb.register(name)(cls)
+    yield
+    for name in names:
+        pb.planners.registry.unregister(name)
+
+
+def _by_key(records):
+    return {(r["scenario_id"], r["trial"]): r for r in records}
+
+
+def test_seeds_depend_on_the_trial_identity_only():
+    a = trial_seed(0, "aco", "env1", 0, 3)
+    assert a == trial_seed(0, "aco", "env1", 0, 3)
+    assert len({a, trial_seed(1, "aco", "env1", 0, 3), trial_seed(0, "pio", "env1", 0, 3),
+                trial_seed(0, "aco", "env2", 0, 3), trial_seed(0, "aco", "env1", 1, 3),
+                trial_seed(0, "aco", "env1", 0, 4)}) == 6
+    assert env_seed(0, "env1", 0, 3) == env_seed(0, "env1", 0, 3) != env_seed(0, "env1", 0, 4)
+
+
+def test_expand_gives_every_scenario_times_trials():
+    specs = expand_trials(RandomDetour, {}, TINY_ENV, trials=3)
+    assert [(s.scenario_id, s.trial) for s in specs] == [(m, t) for m in (0, 1) for t in range(3)]
+    assert len({s.seed for s in specs}) == 6
+    assert all(np.isfinite(s.optimal_length) and s.optimal_anyangle <= s.optimal_length + 1e-9
+               for s in specs)
+
+
+def test_records_follow_the_schema_and_carry_provenance():
+    records = run_trials(expand_trials(RandomDetour, {}, TINY_ENV, trials=2), backend="sequential")
+    frame = records_to_frame(records)
+    assert list(frame.columns[: len(SCHEMA)]) == list(SCHEMA)
+    row = frame.iloc[0]
+    assert row["status"] == "ok" and row["success"]
+    assert row["length"] == pytest.approx(row["optimal_length"])
+    assert row["suboptimality"] == pytest.approx(0.0, abs=1e-12)
+    assert row["pathbench_version"] == pb.__version__ and row["host"] and row["cpu"]
+    assert '"numpy"' in row["versions"] and row["started_at"].endswith("+00:00")
+    assert row["time_s"] > 0 and len(row["path_x"]) == len(row["path_y"]) >= 2
+
+
+def test_parallel_run_equals_sequential_run():
+    specs = expand_trials(RandomDetour, {}, TINY_ENV, trials=3)
+    seq = _by_key(run_trials(specs, backend="sequential"))
+    par = _by_key(run_trials(specs, n_jobs=2, backend="loky"))
+    assert seq.keys() == par.keys()
+    for key in seq:
+        assert seq[key]["iterations"] == par[key]["iterations"]
+        assert seq[key]["length"] == par[key]["length"]
+
+
+def test_an_exception_becomes_an_error_record():
+    records = run_trials(expand_trials(Raises, {}, TINY_ENV, trials=2), n_jobs=2)
+    assert len(records) == 4
+    assert {r["status"] for r in records} == {"error"}
+    assert all(r["error"] == "RuntimeError: planner exploded" for r in records)
+
+
+def test_a_hanging_trial_becomes_a_timeout_record():
+    specs = expand_trials(Hangs, {}, TINY_ENV, trials=1, timeout_s=0.5)
+    t0 = time.monotonic()
+    records = run_trials(specs, n_jobs=2)
+    assert time.monotonic() - t0 < 20
+    assert [r["status"] for r in records] == ["timeout", "timeout"]
+    assert "runner.timeout_s = 0.5" in records[0]["error"]
+
+
+def test_a_trial_deaf_to_signals_is_ended_by_the_watchdog():
+    specs = expand_trials(HangsDeaf, {}, TINY_ENV, trials=1, timeout_s=0.5)
+    t0 = time.monotonic()
+    records = run_trials(specs, n_jobs=2)
+    assert time.monotonic() - t0 < 30
+    assert sorted(r["status"] for r in records) == ["timeout", "timeout"]
+    assert all("its worker was ended" in r["error"] for r in records)
+
+
+def test_a_crashed_worker_is_recorded_and_the_rest_goes_on():
+    specs = expand_trials(CrashesOnce, {}, TINY_ENV, trials=3)
+    assert sum(s.seed == _DOOMED_SEED for s in specs) == 1
+    records = _by_key(run_trials(specs, n_jobs=2))
+    assert len(records) == 6
+    assert records[(1, 0)]["status"] == "crashed"
+    assert "worker process died" in records[(1, 0)]["error"]
+    assert all(r["status"] == "ok" for k, r in records.items() if k != (1, 0))
+
+
+def test_records_stream_out_as_trials_finish():
+    batches = []
+    run_trials(expand_trials(RandomDetour, {}, TINY_ENV, trials=2), backend="sequential",
+               on_records=batches.append)
+    assert sum(len(b) for b in batches) == 4 and len(batches) == 4
