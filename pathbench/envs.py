@@ -47,12 +47,11 @@ class Environment:
 def _paper(cfg: Mapping[str, Any]) -> list[Query]:
     from pathbench.maps import paper
 
-    builders = {"env1": paper.env1, "env2": paper.env2}
     name = cfg.get("map", cfg["name"])
-    if name not in builders:
+    if name not in paper.PAPER_ENVS:
         raise EnvConfigError(f"env {cfg['name']!r}: env.map = {name!r} is not a paper environment; "
-                             f"expected one of {', '.join(map(repr, builders))}")
-    env = builders[name]()
+                             f"expected one of {', '.join(map(repr, paper.PAPER_ENVS))}")
+    env = paper.PAPER_ENVS[name]()
     return [Query(0, env.grid, np.asarray(env.start, float), np.asarray(env.goal, float))]
 
 
