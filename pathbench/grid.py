@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pathbench.errors import InvalidQueryError
+from pathbench.kernels.line_of_sight import point_free
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,6 +74,10 @@ class Grid:
         if self.occupancy[cy, cx]:
             raise InvalidQueryError(
                 f"{name} ({p[0]:g}, {p[1]:g}) lies in blocked cell ({cx}, {cy}) of map {self.id!r}")
+        if not point_free(self.occupancy, float(p[0]), float(p[1])):
+            raise InvalidQueryError(
+                f"{name} ({p[0]:g}, {p[1]:g}) lies on a cell boundary between blocked cells of map "
+                f"{self.id!r} (a corner squeezed by diagonal obstacles or the map's corner)")
         return p
 
     def free_fraction(self) -> float:

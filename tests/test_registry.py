@@ -118,3 +118,8 @@ def test_bad_queries_are_clear_errors(start, match):
     occ[2, 2] = True
     with pytest.raises(pb.InvalidQueryError, match=match):
         pb.make("astar").plan(pb.Grid(occ), start, (0.5, 0.5))
+
+
+def test_a_start_on_a_squeezed_corner_is_a_clear_error():
+    with pytest.raises(pb.InvalidQueryError, match=r"start \(0, 0\) lies on a cell boundary"):
+        pb.make("astar").plan(pb.Grid(np.zeros((3, 3), dtype=bool)), (0.0, 0.0), (2.5, 2.5))
