@@ -1,0 +1,3 @@
+# jps: see pathbench/planners for its docstring. No hyperparameters.
+name: jps
+params: {}

@@ -1,0 +1,79 @@
+"""Path metrics: plain functions of a path (N x 2 world coordinates) and its Grid.
+
+``METRICS`` maps a column name to a function ``(grid, path) -> float``; ``compute_metrics``
+evaluates them all, so the runner adds a column by adding an entry here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt
+
+from pathbench.grid import Grid
+from pathbench.kernels.clearance import path_clearance
+from pathbench.planners.base import path_length
+
+_DEGENERATE = 1e-12  # segments shorter than this have no direction (as in tidy_path)
+
+__all__ = ["METRICS", "compute_metrics", "min_clearance", "path_length", "turning_angle_sum"]
+
+
+def _as_path(path: np.ndarray) -> np.ndarray:
+    p = np.asarray(path, dtype=float)
+    if p.size == 0:
+        return p.reshape(0, 2)
+    if p.ndim != 2 or p.shape[1] != 2 or not np.all(np.isfinite(p)):
+        raise ValueError(f"path must be a finite N x 2 array of world coordinates, "
+                         f"got shape {p.shape}")
+    return p
+
+
+def turning_angle_sum(path: np.ndarray) -> float:
+    """Smoothness: the sum of absolute turning angles (radians, each in [0, pi]) between
+    consecutive segments, after dropping zero-length segments. 0 for a straight path."""
+    seg = np.diff(_as_path(path), axis=0)
+    seg = seg[np.hypot(seg[:, 0], seg[:, 1]) > _DEGENERATE]
+    if len(seg) < 2:
+        return 0.0
+    a, b = seg[:-1], seg[1:]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    dot = np.sum(a * b, axis=1)
+    return float(np.sum(np.arctan2(np.abs(cross), dot)))
+
+
+def min_clearance(grid: Grid, path: np.ndarray) -> float:
+    """Least Euclidean distance from any point of the polyline to an obstacle; NaN if empty.
+
+    Obstacles are the blocked cells as closed unit squares, and everything outside the map
+    (the robot cannot leave it), so a path along an obstacle edge or the map edge has
+    clearance 0, as has a path that enters a blocked cell. Exact: the distance transform
+    of the cell centres only bounds which blocked squares are measured
+    (``pathbench.kernels.clearance``).
+    """
+    p = np.ascontiguousarray(_as_path(path))
+    if len(p) == 0:
+        return float("nan")
+    occ = grid.occupancy
+    if occ.any():
+        centre_dist, (near_y, near_x) = distance_transform_edt(~occ, return_indices=True)
+    else:
+        centre_dist = np.full(occ.shape, np.inf)
+        near_y = near_x = np.zeros(occ.shape, dtype=np.int64)
+    return float(path_clearance(occ, p, centre_dist, near_x, near_y))
+
+
+METRICS: dict[str, Callable[[Grid, np.ndarray], float]] = {
+    "length": lambda grid, path: path_length(_as_path(path)),
+    "smoothness": lambda grid, path: turning_angle_sum(path),
+    "min_clearance": min_clearance,
+}
+
+
+def compute_metrics(grid: Grid, path: np.ndarray) -> dict[str, float]:
+    """Every metric in ``METRICS`` for one path; all NaN for an empty path (no path found)."""
+    p = _as_path(path)
+    if len(p) == 0:
+        return {name: float("nan") for name in METRICS}
+    return {name: float(fn(grid, p)) for name, fn in METRICS.items()}
