@@ -25,6 +25,7 @@ import joblib
 
 from pathbench.envs import Environment, build_environment, canonical_json
 from pathbench.planners.base import Planner
+from pathbench.results import KEY
 from pathbench.seeding import env_seed, trial_seed
 from pathbench.trial import TrialSpec, base_record, run_trial
 
@@ -45,9 +46,13 @@ def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, f
 
     out = []
     for q in env.queries:
-        octile = q.optimal_length if q.optimal_length is not None else octile_optimum(q.grid, q.start, q.goal)
+        octile = q.optimal_length
+        if octile is None:
+            octile = octile_optimum(q.grid, q.start, q.goal)
         small = q.grid.width * q.grid.height <= ANYANGLE_MAX_CELLS
-        anyangle = anyangle_optimum(q.grid, q.start, q.goal) if compute_anyangle and small else math.nan
+        anyangle = math.nan
+        if compute_anyangle and small:
+            anyangle = anyangle_optimum(q.grid, q.start, q.goal)
         out.append((float(octile), float(anyangle)))
     return out
 
@@ -99,7 +104,7 @@ class _Watchdog(threading.Thread):
                 except (OSError, ValueError):
                     continue
                 elapsed = time.time() - note["started"]
-                if elapsed > self.limit_s + _WATCHDOG_GRACE_S:
+                if elapsed > self.limit_s + _WATCHDOG_GRACE_S and marker.name != str(os.getpid()):
                     self.killed[tuple(note["key"])] = elapsed
                     try:
                         os.kill(int(marker.name), signal.SIGKILL)
@@ -107,20 +112,32 @@ class _Watchdog(threading.Thread):
                         pass
                     marker.unlink(missing_ok=True)
 
+    def take_killed(self) -> list[tuple]:
+        """Keys of the trials whose workers were ended since the last call."""
+        keys, self.killed = list(self.killed), {}
+        return keys
+
     def stop(self) -> None:
         self._stop_event.set()
 
 
-def _dead_workers_trials(inflight: Path) -> list[tuple]:
-    """Keys of trials whose worker process no longer exists (it crashed while running them)."""
+def _running_when_broken(inflight: Path, wait_s: float = 5.0) -> list[tuple]:
+    """Keys of the trials that were running when the pool broke (their workers are gone).
+
+    Waits until every noted worker has exited (the pool ends the survivors), then clears
+    the notes so none is read again.
+    """
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline and any(
+            m.name.isdigit() and _pid_alive(int(m.name)) for m in inflight.iterdir()):
+        time.sleep(0.05)
     keys = []
     for marker in inflight.iterdir():
-        if marker.name.isdigit() and not _pid_alive(int(marker.name)):
-            try:
-                keys.append(tuple(json.loads(marker.read_text())["key"]))
-            except (OSError, ValueError):
-                pass
-            marker.unlink(missing_ok=True)
+        try:
+            keys.append(tuple(json.loads(marker.read_text())["key"]))
+        except (OSError, ValueError, KeyError):
+            pass
+        marker.unlink(missing_ok=True)
     return keys
 
 
@@ -155,12 +172,15 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loky
     """Run trials and return their records (in no particular order).
 
     ``backend``: ``loky`` (local processes, with crash and hang protection), ``threading``,
-    ``sequential`` (this process) or ``dask`` (a cluster at ``scheduler``; time limits are
-    then enforced only inside Python code). ``on_records`` gets each batch of finished
-    records; ``progress`` the number just finished.
+    ``sequential`` (this process; also what loky and threading mean with ``n_jobs=1``) or
+    ``dask`` (a cluster at ``scheduler``). Outside loky with ``n_jobs >= 2`` the time limit
+    interrupts Python code only, and a crash takes the calling process with it.
+    ``on_records`` gets each batch of finished records; ``progress`` the number just finished.
     """
     pending = {s.key: s for s in specs}
     records: list[dict[str, Any]] = []
+    if n_jobs == 1 and backend in ("loky", "threading"):
+        backend = "sequential"  # joblib would run these in this process anyway
     local = backend == "loky"
     with tempfile.TemporaryDirectory(prefix="pathbench-inflight-") as tmp:
         inflight = Path(tmp)
@@ -169,33 +189,36 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loky
         if watchdog:
             watchdog.start()
         try:
+            suspects: list[tuple] = []  # running when the pool broke: rerun each alone
             while pending:
-                batch = [_with_inflight(s, inflight if local else None) for s in pending.values()]
-                done = _run_batch(batch, n_jobs, backend, scheduler, pending, records, on_records, progress)
-                if done:
-                    break
-                lost = _dead_workers_trials(inflight) if local else []
-                killed = watchdog.killed if watchdog else {}
-                if not lost and not killed:  # cannot tell which trial broke the pool
-                    lost = [next(iter(pending))]
-                failed = []
-                for key in set(lost) | set(killed):
-                    spec = pending.pop(key, None)
-                    if spec is None:
-                        continue
-                    if key in killed:
-                        failed.append(base_record(spec, "timeout", f"trial exceeded runner.timeout_s = "
-                                                  f"{spec.timeout_s:g} s; its worker was ended"))
-                    else:
-                        failed.append(base_record(spec, "crashed", "the worker process died while "
-                                                  "running this trial"))
-                if watchdog:
-                    watchdog.killed.clear()
+                alone = [pending[suspects.pop()]] if suspects else list(pending.values())
+                batch = [_with_inflight(s, inflight if local else None) for s in alone]
+                if _run_batch(batch, n_jobs, backend, scheduler, pending, records, on_records,
+                              progress):
+                    continue
+                running = _running_when_broken(inflight) if local else []
+                killed = set(watchdog.take_killed()) if watchdog else set()
+                if len(batch) == 1 and not killed:
+                    crashed = [batch[0].key]
+                elif len(running) == 1 and not killed:
+                    crashed = running
+                else:  # several were running (or nothing says which): try each alone
+                    crashed = []
+                    suspects = [k for k in (running or list(pending))
+                                if k not in killed and k in pending]
+                failed = [_timed_out(pending.pop(k)) for k in killed if k in pending]
+                failed += [base_record(pending.pop(k), "crashed", "the worker process died while "
+                                       "running this trial") for k in crashed if k in pending]
                 _deliver(failed, records, on_records, progress)
         finally:
             if watchdog:
                 watchdog.stop()
     return records
+
+
+def _timed_out(spec: TrialSpec) -> dict[str, Any]:
+    return base_record(spec, "timeout", f"trial exceeded runner.timeout_s = {spec.timeout_s:g} s; "
+                                        "its worker was ended")
 
 
 def _with_inflight(spec: TrialSpec, inflight: Path | None) -> TrialSpec:
@@ -221,7 +244,7 @@ def _run_batch(batch: list[TrialSpec], n_jobs: int, backend: str, scheduler: str
     """Run ``batch``; True when all finished, False when a worker died part-way."""
     from joblib.externals.loky.process_executor import TerminatedWorkerError
 
-    if backend == "sequential" or (n_jobs == 1 and backend == "threading"):
+    if backend == "sequential":
         for spec in batch:
             rec = run_trial(spec)
             pending.pop(spec.key, None)
@@ -229,12 +252,13 @@ def _run_batch(batch: list[TrialSpec], n_jobs: int, backend: str, scheduler: str
         return True
     jl_backend = None if backend == "dask" else backend
     with _parallel_context(backend, scheduler):
-        parallel = joblib.Parallel(n_jobs=n_jobs, backend=jl_backend, return_as="generator_unordered")
+        parallel = joblib.Parallel(n_jobs=n_jobs, backend=jl_backend,
+                                   return_as="generator_unordered")
         try:
             chunk: list[dict[str, Any]] = []
             last = time.monotonic()
             for rec in parallel(joblib.delayed(run_trial)(s) for s in batch):
-                pending.pop((rec["config_hash"], rec["scenario_id"], rec["trial"], rec["seed"]), None)
+                pending.pop(tuple(rec[k] for k in KEY), None)
                 chunk.append(rec)
                 if time.monotonic() - last > 0.2 or len(chunk) >= 256:
                     _deliver(chunk, records, on_records, progress)

@@ -46,8 +46,10 @@ class Hangs(pb.Planner):
 class HangsDeaf(pb.Planner):
     """Test planner stuck where no signal reaches it (the watchdog must end its worker)."""
 
-    def _plan(self, grid, start, goal, rng):
+    def warmup(self):
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
+
+    def _plan(self, grid, start, goal, rng):
         time.sleep(60)
 
 
@@ -142,7 +144,7 @@ def test_a_hanging_trial_becomes_a_timeout_record():
 
 
 def test_a_trial_deaf_to_signals_is_ended_by_the_watchdog():
-    specs = expand_trials(HangsDeaf, {}, TINY_ENV, trials=1, timeout_s=0.5)
+    specs = expand_trials(HangsDeaf, {}, TINY_ENV, trials=1, timeout_s=1.0)
     t0 = time.monotonic()
     records = run_trials(specs, n_jobs=2)
     assert time.monotonic() - t0 < 30
@@ -165,3 +167,9 @@ def test_records_stream_out_as_trials_finish():
     run_trials(expand_trials(RandomDetour, {}, TINY_ENV, trials=2), backend="sequential",
                on_records=batches.append)
     assert sum(len(b) for b in batches) == 4 and len(batches) == 4
+
+
+def test_one_worker_runs_in_this_process_with_the_time_limit():
+    specs = expand_trials(Hangs, {}, TINY_ENV, trials=1, timeout_s=0.3)
+    records = run_trials(specs, n_jobs=1, backend="loky")
+    assert [r["status"] for r in records] == ["timeout", "timeout"]

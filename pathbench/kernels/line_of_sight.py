@@ -104,6 +104,8 @@ def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) ->
     sy = 1 if dy > 0 else -1
     cx = int(math.floor(x0)) if dx > 0 else int(math.ceil(x0)) - 1
     cy = int(math.floor(y0)) if dy > 0 else int(math.ceil(y0)) - 1
+    ex = int(math.ceil(x1)) - 1 if dx > 0 else int(math.floor(x1))  # the last cell entered
+    ey = int(math.ceil(y1)) - 1 if dy > 0 else int(math.floor(y1))
     t_dx = 1.0 / abs(dx)
     t_dy = 1.0 / abs(dy)
     t_x = ((cx + 1 - x0) if dx > 0 else (x0 - cx)) * t_dx
@@ -111,10 +113,10 @@ def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) ->
     while True:
         if blocked(occ, cx, cy):
             return False
-        t_next = min(t_x, t_y)
-        if t_next >= 1.0 - _TIE:
+        more_x, more_y = cx != ex, cy != ey
+        if not (more_x or more_y):
             return True
-        if abs(t_x - t_y) <= _TIE:  # through a lattice corner
+        if more_x and more_y and abs(t_x - t_y) <= _TIE:  # through a lattice corner
             corner_x = cx + 1 if sx > 0 else cx
             corner_y = cy + 1 if sy > 0 else cy
             if corner_squeezed(occ, corner_x, corner_y):
@@ -123,7 +125,7 @@ def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) ->
             cy += sy
             t_x += t_dx
             t_y += t_dy
-        elif t_x < t_y:
+        elif more_x and (not more_y or t_x < t_y):
             cx += sx
             t_x += t_dx
         else:

@@ -1,0 +1,60 @@
+"""Exact reference optima for a query, the yardsticks planners' lengths are compared with.
+
+``octile_optimum`` is the best 8-connected grid path (what A* returns); ``anyangle_optimum``
+is the true shortest path through free space under the validator's model (obstacle
+interiors and diagonal squeezes forbidden, obstacle boundaries allowed, outside the map
+blocked). Every any-angle planner's length lies between the two.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pathbench.grid import Grid
+from pathbench.kernels.astar import astar_search
+from pathbench.kernels.visibility import convex_corners, visibility_astar
+from pathbench.planners.base import path_length, tidy_path
+from pathbench.planners.grid_search import cells_to_path
+
+
+def octile_optimum(grid: Grid, start: object, goal: object) -> float:
+    """Length of the shortest 8-connected path between the cells of ``start`` and ``goal``
+    (diagonal moves only between free side cells), plus the straight pieces from the exact
+    start to its cell centre and from the goal cell centre to the exact goal, as the grid
+    planners report it; ``inf`` when there is none.
+
+    Raises InvalidQueryError when ``start`` or ``goal`` is not a free point (outside the
+    map, in a blocked cell, or on a squeezed corner).
+    """
+    s, g = grid.check_point(start, "start"), grid.check_point(goal, "goal")
+    (sx, sy), (gx, gy) = grid.cell_of(s), grid.cell_of(g)
+    cells, _ = astar_search(grid.occupancy, sx, sy, gx, gy, 1.0)
+    if len(cells) == 0:
+        return float("inf")
+    return path_length(cells_to_path(cells, s, g))
+
+
+def anyangle_optimum(grid: Grid, start: object, goal: object,
+                     return_path: bool = False) -> float | tuple[float, np.ndarray]:
+    """Exact length of the shortest path from ``start`` to ``goal`` through free space.
+
+    The path bends only at convex obstacle corners, so A* over the visibility graph of
+    {start, goal, convex corners} (edges tangent at their corner ends, line of sight checked
+    on demand) is exact. ``inf`` when no path exists. With ``return_path`` also returns the
+    path (N x 2 world coordinates, empty when none), which passes ``validate_path``.
+
+    Raises InvalidQueryError when ``start`` or ``goal`` is not a free point (outside the
+    map, in a blocked cell, or on a squeezed corner).
+    """
+    s, g = grid.check_point(start, "start"), grid.check_point(goal, "goal")
+    corners = convex_corners(grid.occupancy)
+    k = len(corners)
+    vx = np.concatenate([corners[:, 0].astype(float), [s[0], g[0]]])
+    vy = np.concatenate([corners[:, 1].astype(float), [s[1], g[1]]])
+    bx = np.concatenate([corners[:, 2].astype(float), [0.0, 0.0]])
+    by = np.concatenate([corners[:, 3].astype(float), [0.0, 0.0]])
+    length, order, _ = visibility_astar(grid.occupancy, vx, vy, bx, by, k, k + 1)
+    path = np.zeros((0, 2))
+    if len(order):
+        path = tidy_path(np.column_stack([vx[order], vy[order]]), s, g)
+    return (float(length), path) if return_path else float(length)
