@@ -15,6 +15,7 @@ from pathbench.errors import (
     UnknownPlannerError,
 )
 from pathbench.grid import Grid
+from pathbench.maps import Scenario, load_map, load_scenarios, save_map
 from pathbench.planners import Param, Planner, PlanResult, list_planners, make, planner_class, register
 from pathbench.validation import PathCheck, validate_path
 
@@ -22,6 +23,6 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Grid", "InvalidQueryError", "MapFormatError", "Param", "ParameterError", "PathCheck",
-    "PathbenchError", "PlanResult", "Planner", "UnknownPlannerError", "list_planners", "make",
-    "planner_class", "register", "validate_path",
+    "PathbenchError", "PlanResult", "Planner", "Scenario", "UnknownPlannerError", "list_planners",
+    "load_map", "load_scenarios", "make", "planner_class", "register", "save_map", "validate_path",
 ]
