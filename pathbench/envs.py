@@ -1,7 +1,10 @@
 """Environments a run can name: the paper's maps, MovingAI benchmarks, seeded generators.
 
 An env config (conf/env/*.yaml) has a ``source`` and the fields that source needs; it
-becomes an :class:`Environment`, a named list of queries (one per scenario).
+becomes an :class:`Environment`, a named list of queries (one per scenario). An env of
+``kind: dynamic`` also has a ``dynamic:`` block (moving obstacles, robot speed, sensor; see
+``pathbench.dynamic.config``), attached to each query and turned into a seeded world per
+trial.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ class Query:
     goal: np.ndarray
     bucket: int | None = None
     optimal_length: float | None = None  # a published octile optimum (MovingAI), if any
+    dynamic: Mapping[str, Any] | None = None  # the env's ``dynamic:`` block (kind dynamic)
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,7 +72,8 @@ def _select(cfg: Mapping[str, Any], scenarios: list[Query]) -> list[Query]:
         return [s for s in scenarios if s.bucket is not None and lo <= s.bucket <= hi]
     if mode == "sample":
         n = min(int(sel["n"]), len(scenarios))
-        idx = np.sort(np.random.default_rng(int(sel.get("seed", 0))).choice(len(scenarios), n, replace=False))
+        rng = np.random.default_rng(int(sel.get("seed", 0)))
+        idx = np.sort(rng.choice(len(scenarios), n, replace=False))
         return [scenarios[i] for i in idx]
     raise EnvConfigError(f"env {cfg['name']!r}: env.select.mode = {mode!r} is not allowed; "
                          f"expected one of 'all', 'first', 'buckets', 'sample'")
@@ -121,8 +126,32 @@ def _build_cached(cfg_json: str) -> Environment:
                              f"expected one of {', '.join(map(repr, SOURCES))}")
     queries = _select(cfg, SOURCES[source](cfg))
     if not queries:
-        raise EnvConfigError(f"env {cfg['name']!r}: the scenario selection {cfg.get('select')} is empty")
-    return Environment(str(cfg["name"]), str(cfg.get("kind", "static")), tuple(queries))
+        raise EnvConfigError(f"env {cfg['name']!r}: the scenario selection "
+                             f"{cfg.get('select')} is empty")
+    kind = str(cfg.get("kind", "static"))
+    queries = _attach_dynamic(cfg, kind, queries)
+    return Environment(str(cfg["name"]), kind, tuple(queries))
+
+
+def _attach_dynamic(cfg: Mapping[str, Any], kind: str, queries: list[Query]) -> list[Query]:
+    """Give every query of a dynamic env its ``dynamic:`` block, checked by building one world."""
+    import dataclasses
+
+    block = cfg.get("dynamic")
+    if kind not in ("static", "dynamic"):
+        raise EnvConfigError(f"env {cfg['name']!r}: env.kind = {kind!r} is not allowed; "
+                             f"expected 'static' or 'dynamic'")
+    if (kind == "dynamic") != bool(block):
+        raise EnvConfigError(f"env {cfg['name']!r}: env.kind = {kind!r} with "
+                             f"{'a' if block else 'no'} env.dynamic block; a dynamic env needs one "
+                             f"(moving obstacles, robot speed, sensor) and a static env has none")
+    if kind == "static":
+        return queries
+    from pathbench.dynamic.config import build_world
+
+    for q in queries:
+        build_world(str(cfg["name"]), block, q.grid, q.start, q.goal, env_seed=0)
+    return [dataclasses.replace(q, dynamic=block) for q in queries]
 
 
 def canonical_json(cfg: Mapping[str, Any]) -> str:

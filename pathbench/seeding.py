@@ -19,11 +19,13 @@ def _word(text: str) -> int:
 
 def trial_seed(base_seed: int, planner: str, env: str, scenario_id: int, trial: int) -> int:
     """Seed of the planner's random stream in one trial."""
-    seq = np.random.SeedSequence(base_seed, spawn_key=(_word(planner), _word(env), scenario_id, trial))
+    key = (_word(planner), _word(env), scenario_id, trial)
+    seq = np.random.SeedSequence(base_seed, spawn_key=key)
     return int(seq.generate_state(1, np.uint32)[0])
 
 
 def env_seed(base_seed: int, env: str, scenario_id: int, trial: int) -> int:
     """Seed of the environment's random stream in one trial (the same for every planner)."""
-    seq = np.random.SeedSequence(base_seed, spawn_key=(_word("env"), _word(env), scenario_id, trial))
+    key = (_word("env"), _word(env), scenario_id, trial)
+    seq = np.random.SeedSequence(base_seed, spawn_key=key)
     return int(seq.generate_state(1, np.uint32)[0])

@@ -10,7 +10,8 @@ from pathbench.tables import to_markdown
 
 
 def summarize(trials: pd.DataFrame) -> pd.DataFrame:
-    """env, planner, trials, success rate, mean/std length (successes), mean time, failures by status."""
+    """One row per env x planner: trials, success rate, mean/std length over successes,
+    mean time, and failures by status."""
     rows = []
     for (env, planner), g in trials.groupby(["env", "planner"], sort=True):
         ok = g[g["success"].astype(bool)]

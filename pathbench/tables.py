@@ -23,9 +23,10 @@ def to_markdown(frame: pd.DataFrame, floatfmt: str = ".3f") -> str:
     widths = [max([len(h)] + [len(r[i]) for r in rows]) for i, h in enumerate(header)]
 
     def line(cells: list[str]) -> str:
-        padded = [c.rjust(w) if num else c.ljust(w) for c, w, num in zip(cells, widths, numeric)]
+        padded = [c.rjust(w) if num else c.ljust(w)
+                  for c, w, num in zip(cells, widths, numeric, strict=True)]
         return "| " + " | ".join(padded) + " |"
 
     rule = "| " + " | ".join(("-" * (w - 1) + ":") if num else "-" * w
-                             for w, num in zip(widths, numeric)) + " |"
+                             for w, num in zip(widths, numeric, strict=True)) + " |"
     return "\n".join([line(header), rule] + [line(r) for r in rows]) + "\n"

@@ -53,6 +53,6 @@ def test_dask_cluster_run_equals_local_run(cluster):
 
     assert len(remote) == len(local) == 6
     assert all(json.loads(r["info"])["pid"] != os.getpid() for r in remote)  # ran on the workers
-    for a, b in zip(sorted(local, key=key), sorted(remote, key=key)):
+    for a, b in zip(sorted(local, key=key), sorted(remote, key=key), strict=True):
         assert (a["status"], a["length"], a["iterations"], a["seed"]) == \
                (b["status"], b["length"], b["iterations"], b["seed"])

@@ -57,7 +57,8 @@ def test_bad_parameters_name_the_parameter_and_the_rule(toy, kwargs, match):
 
 
 def test_unknown_planner_suggests_close_names():
-    with pytest.raises(pb.UnknownPlannerError, match=r"no planner named 'astr'; did you mean 'astar'"):
+    match = r"no planner named 'astr'; did you mean 'astar'"
+    with pytest.raises(pb.UnknownPlannerError, match=match):
         pb.make("astr")
 
 

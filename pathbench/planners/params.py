@@ -40,7 +40,8 @@ class Param:
         """Human-readable description of the allowed values."""
         if self.choices is not None:
             return "one of " + ", ".join(repr(c) for c in self.choices)
-        kind = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}[self.kind]
+        kinds = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
+        kind = kinds[self.kind]
         if self.low is None and self.high is None:
             return kind
         lo = "-inf" if self.low is None else f"{self.low:g}"
@@ -64,7 +65,8 @@ class Param:
                 raise fail()
             value = int(value)
         elif kind is float:
-            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            if (isinstance(value, bool) or not isinstance(value, int | float)
+                    or not math.isfinite(value)):
                 raise fail()
             value = float(value)
         elif not isinstance(value, kind):
@@ -74,12 +76,14 @@ class Param:
         if kind in (int, float):
             if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
                 raise fail()
-            if self.high is not None and (value > self.high or (self.high_open and value == self.high)):
+            if self.high is not None and (value > self.high
+                                          or (self.high_open and value == self.high)):
                 raise fail()
         return value
 
 
-def resolve_params(owner: str, spec: Mapping[str, Param], given: Mapping[str, Any]) -> dict[str, Any]:
+def resolve_params(owner: str, spec: Mapping[str, Param],
+                   given: Mapping[str, Any]) -> dict[str, Any]:
     """Defaults overlaid with ``given``, each value validated; unknown names are an error."""
     for name in given:
         if name not in spec:
