@@ -33,7 +33,7 @@ def _options(group: str) -> list[str]:
 def test_every_planner_and_env_config_composes(planner, env):
     with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
         cfg = compose("config", overrides=[f"planner={planner}", f"env={env}"])
-    assert cfg.planner.name == planner and cfg.env.name == env
+    assert cfg.planner.get("label", cfg.planner.name) == planner and cfg.env.name == env
     assert cfg.env.source in ("paper", "movingai", "generator")
 
 
@@ -56,10 +56,19 @@ def test_slurm_launcher_config_composes():
 
 @pytest.mark.parametrize("planner", _options("planner"))
 def test_planner_yaml_defaults_match_the_planner(planner):
-    cls = planner_class(planner)
+    """A planner's own yaml lists exactly its defaults; a derived one (``label`` = its file
+    name, e.g. exported by pathbench-tune) lists a complete, valid set of its parameters."""
     with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
         cfg = compose("config", overrides=[f"planner={planner}"])
-    assert dict(cfg.planner.params) == {k: p.default for k, p in cls.param_spec.items()}
+    cls = planner_class(str(cfg.planner.name))
+    params = dict(cfg.planner.params)
+    if cfg.planner.get("label") is None:
+        assert cfg.planner.name == planner
+        assert params == {k: p.default for k, p in cls.param_spec.items()}
+    else:
+        assert cfg.planner.label == planner
+        assert set(params) == set(cls.param_spec)
+        assert cls(**params).params == params
 
 
 def test_every_registered_planner_has_a_config():

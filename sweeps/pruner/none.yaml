@@ -1,0 +1,2 @@
+# No pruning (required for two-objective studies: optuna cannot prune them).
+name: none
