@@ -1,4 +1,4 @@
-"""Hydra callbacks: the summary table at the end of every multirun."""
+"""Hydra callbacks: the summary table and the full report at the end of every multirun."""
 
 from __future__ import annotations
 
@@ -13,7 +13,8 @@ from pathbench.summary import write_summary
 
 
 class SweepSummary(Callback):
-    """Print the env x planner summary and write summary.md / summary.csv in the sweep folder."""
+    """Print the env x planner summary, write summary.md / summary.csv in the sweep folder,
+    and the full report (``pathbench-report``) into SWEEP/report."""
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep = Path(config.hydra.sweep.dir)
@@ -24,3 +25,12 @@ class SweepSummary(Callback):
             return
         _, text = write_summary(trials, sweep)
         print(f"\nSummary of {sweep} ({len(trials)} trials):\n{text}")
+        from pathbench.report import load, write_report
+
+        try:
+            readme = write_report(load(sweep), sweep / "report")
+        except Exception as exc:  # the trials are saved; a failed report must not hide them
+            print(f"the report of {sweep} failed ({type(exc).__name__}: {exc}); "
+                  f"retry with: pathbench-report {sweep}")
+            return
+        print(f"report: {readme}")

@@ -1,0 +1,51 @@
+"""``pathbench-report SWEEP_DIR [--out DIR] [--paper DIR] [--no-figures]``.
+
+Reads only the saved results of a sweep (or run) folder, so any old sweep can be
+reported again; the same trials give the same tables, byte for byte.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from pathbench.report.render import PAPER_COMMAND, write_paper_report, write_report
+from pathbench.report.sweep import load
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="pathbench-report",
+        description="Tables (Markdown, LaTeX, CSV), statistics and figures of a pathbench sweep.",
+        epilog=f"The paper's reproduction:\n  {PAPER_COMMAND.replace(chr(10), chr(10) + '  ')}",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("sweep_dir", type=Path, help="a sweep (multirun) or run folder")
+    p.add_argument("--out", type=Path, default=None,
+                   help="where to write the report (default: SWEEP_DIR/report)")
+    p.add_argument("--paper", type=Path, default=None, metavar="DIR",
+                   help="also write the paper's reproduction (Tables 1-4, paper vs pathbench, "
+                        "key figures, README.md) into DIR, e.g. reports/paper")
+    p.add_argument("--no-figures", action="store_true", help="tables only")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``pathbench-report``; exit status 2 when the folder holds no trials."""
+    args = parser().parse_args(argv)
+    try:
+        sweep = load(args.sweep_dir, with_maps=not args.no_figures)
+    except FileNotFoundError as exc:
+        print(f"pathbench-report: error: {exc}", file=sys.stderr)
+        return 2
+    out = args.out if args.out is not None else args.sweep_dir / "report"
+    readme = write_report(sweep, out, with_figures=not args.no_figures)
+    print(f"report of {len(sweep.trials)} trials -> {readme}")
+    if args.paper is not None:
+        paper = write_paper_report(sweep, args.paper, with_figures=not args.no_figures)
+        print(f"the paper's reproduction -> {paper}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

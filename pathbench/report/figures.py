@@ -1,0 +1,323 @@
+"""The report's figures (matplotlib, Agg): paths over maps, convergence, box plots, ECDFs, scaling.
+
+One colour per planner in every figure (:func:`palette`). Maps are drawn in pathbench's
+frame: x to the right, y down, origin at the top-left corner of cell (0, 0). Files are
+reproducible: SVGs carry no date and a fixed hash salt, PNGs no software stamp.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import textwrap
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+
+from pathbench.report import stats
+from pathbench.report.sweep import MapView
+from pathbench.report.tables import metric_values
+
+# Fixed colours for the planners pathbench ships (baseline light, its improvement dark).
+PLANNER_COLOURS: dict[str, str] = {
+    "astar": "#1f77b4", "dijkstra": "#6baed6", "bidirectional_astar": "#17becf",
+    "sync_bidir_astar": "#0b6e79", "jps": "#8c564b", "theta_star": "#9467bd",
+    "lazy_theta_star": "#c09ad8", "aco": "#f5a142", "aco_improved": "#d95f02",
+    "pio": "#7fc97f", "pio_improved": "#1b7837", "hybrid": "#d62728", "astar_replan": "#7f7f7f",
+}
+# Colours for any other planner (plugins, variants), handed out in sorted order.
+EXTRA_COLOURS = ("#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#1b9e77", "#7570b3", "#bcbd22",
+                 "#f781bf", "#4d4d4d", "#b2182b", "#2166ac", "#35978f")
+MAP_COLOURS = ListedColormap(["#ffffff", "#3a3a3a"])
+RC = {"svg.hashsalt": "pathbench", "svg.fonttype": "path", "font.size": 9,
+      "axes.titlesize": 9, "axes.labelsize": 9, "legend.fontsize": 8}
+
+
+def palette(planners: Iterable[str]) -> dict[str, str]:
+    """Planner -> colour: a known planner's fixed colour, else the next extra one (sorted)."""
+    names = sorted(set(planners))
+    out = {p: PLANNER_COLOURS[p] for p in names if p in PLANNER_COLOURS}
+    extra = [c for c in EXTRA_COLOURS if c not in out.values()]
+    for i, p in enumerate(p for p in names if p not in out):
+        out[p] = extra[i % len(extra)]
+    return out
+
+
+LINESTYLES = ("-", "--", "-.", ":")
+
+
+def linestyle(colours: Mapping[str, str], planner: str) -> str:
+    """A line style per planner (by its place in the palette), so coinciding curves stay visible."""
+    return LINESTYLES[sorted(colours).index(planner) % len(LINESTYLES)]
+
+
+def save(fig: Figure, directory: Path, name: str) -> list[Path]:
+    """Write ``name``.png and ``name``.svg, reproducibly; returns the paths."""
+    directory.mkdir(parents=True, exist_ok=True)
+    png, svg = directory / f"{name}.png", directory / f"{name}.svg"
+    with style():
+        fig.savefig(png, dpi=150, metadata={"Software": None})
+        fig.savefig(svg, metadata={"Date": None})
+    return [png, svg]
+
+
+def style() -> contextlib.AbstractContextManager:
+    """The report's matplotlib settings; build and save figures inside it."""
+    return matplotlib.rc_context(RC)
+
+
+def _figure(width: float, height: float) -> Figure:
+    return Figure(figsize=(width, height), layout="constrained")
+
+
+def _log_axis(ax, which: str, values: np.ndarray | None = None) -> None:
+    """Log scale on axis ``which`` (x or y), ticks at 1, 2, 5 x 10^k with plain labels (no
+    mathtext); a linear axis instead when ``values`` span less than a factor of 20."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    v = None if values is None else values[np.isfinite(values) & (values > 0)]
+    if v is not None and (v.size == 0 or v.max() < 20 * v.min()):
+        return
+    decades = math.log10(v.max() / v.min()) if v is not None else 3.0
+    (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+    axis = ax.xaxis if which == "x" else ax.yaxis
+    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0) if decades < 2.5 else (1.0,)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def draw_map(ax, view: MapView) -> None:
+    """The grid (blocked cells dark) in pathbench's frame, with start (S) and goal (G)."""
+    grid = view.grid
+    w, h = grid.width, grid.height
+    ax.imshow(grid.occupancy, cmap=MAP_COLOURS, vmin=0, vmax=1, origin="upper",
+              extent=(0, w, h, 0), interpolation="nearest")
+    if max(w, h) <= 64:  # cell borders (one line collection each way: cheap to draw)
+        ax.vlines(np.arange(1, w), 0, h, colors="#c8c8c8", linewidths=0.3, zorder=1)
+        ax.hlines(np.arange(1, h), 0, w, colors="#c8c8c8", linewidths=0.3, zorder=1)
+    ax.set_xlim(0, w)
+    ax.set_ylim(h, 0)
+    ax.set_aspect("equal")
+    ax.plot(*view.start, marker="o", markersize=7, color="#2ca02c", markeredgecolor="black",
+            linestyle="none", zorder=5)
+    ax.plot(*view.goal, marker="*", markersize=11, color="#e31a1c", markeredgecolor="black",
+            linestyle="none", zorder=5)
+    for text, p in (("S", view.start), ("G", view.goal)):  # label inside the map, off its edge
+        offset = (-11 if p[0] > w - 2.5 else 4, -11 if p[1] < 2.5 else 4)
+        ax.annotate(text, p, xytext=offset, textcoords="offset points", fontsize=8,
+                    fontweight="bold")
+
+
+def _median_trial(g: pd.DataFrame) -> pd.Series:
+    """The measured trial of median length (the lower median; ties by trial order)."""
+    ok = g[g["measured"]].sort_values(["length", "trial", "env_seed"], kind="stable")
+    return ok.iloc[(len(ok) - 1) // 2]
+
+
+def _draw_obstacles(ax, tracks: list[dict], near: float = 2.0, labelled: int = 3) -> None:
+    """Obstacle tracks (dashed) from ``sweep.obstacle_tracks``; each disc that came within
+    ``near`` cells of the robot at that moment; the robot (X) and the gap at the ``labelled``
+    closest approaches."""
+    from matplotlib.patches import Circle
+
+    close = sorted((tr for tr in tracks if tr["clearance"] is not None and tr["clearance"] <= near),
+                   key=lambda tr: tr["clearance"])
+    for tr in tracks:
+        ax.plot(tr["x"], tr["y"], color="#1f78b4", linewidth=1.0, linestyle="--", zorder=3)
+    for tr in close:
+        ax.add_patch(Circle(tr["centre"], tr["radius"], facecolor="#a6cee3", edgecolor="#1f78b4",
+                            alpha=0.6, zorder=3))
+    for i, tr in enumerate(close[:labelled]):
+        ax.plot(*tr["robot"], marker="X", markersize=7, color="#e31a1c", markeredgecolor="black",
+                linestyle="none", zorder=6)
+        ax.annotate(f"t={tr['t']:.1f}, gap {tr['clearance']:.2f}", tr["robot"],
+                    xytext=(6, -12 if i % 2 == 0 else 6),
+                    textcoords="offset points", fontsize=7, color="#b2182b", zorder=7,
+                    bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.85,
+                          "linewidth": 0})
+
+
+def paths_figure(trials: pd.DataFrame, view: MapView, colours: Mapping[str, str],
+                 title: str, planners: list[str] | None = None,
+                 tracks: Callable[[pd.Series], list[dict]] | None = None,
+                 caption: str = "") -> Figure:
+    """One panel per planner: every successful path thin, the median-length one bold, and
+    (``tracks``: trial -> obstacle tracks) the moving obstacles of that trial."""
+    planners = sorted(trials["planner"].unique()) if planners is None else planners
+    n = len(planners)
+    cols = min(n, 4)
+    rows = math.ceil(n / cols)
+    aspect = view.grid.height / view.grid.width
+    fig = _figure(3.0 * cols, (3.0 * aspect + 0.45) * rows + (0.7 if caption else 0.35))
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False)).ravel()
+    for ax, planner in zip(axes, planners, strict=False):  # spare axes are hidden
+        g = trials[trials["planner"] == planner]
+        draw_map(ax, view)
+        colour = colours[planner]
+        ok = g[g["measured"] & g["path_x"].notna()]
+        for r in ok.itertuples():
+            ax.plot(r.path_x, r.path_y, color=colour, linewidth=0.8, alpha=0.35, zorder=2)
+        label = f"{planner}\n{int(g['success'].sum())}/{len(g)} solved"
+        collided = int((g["status"] == "collided").sum())
+        if len(ok):
+            best = _median_trial(ok)
+            ax.plot(best["path_x"], best["path_y"], color=colour, linewidth=2.0, zorder=4)
+            label += f", median length {best['length']:.3f}"
+            if tracks is not None:
+                _draw_obstacles(ax, tracks(best))
+        elif g["measured"].any():
+            label += " (paths not saved)"
+        if collided:
+            label += f"\n{collided} reached the goal after a collision"
+        ax.set_title(label)
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    fig.suptitle(title)
+    if caption:
+        fig.supxlabel(textwrap.fill(caption, width=int(15 * 3.0 * cols)), fontsize=8)
+    return fig
+
+
+def _padded(curves: list[np.ndarray]) -> np.ndarray:
+    """Curves of best-so-far values as rows, shorter ones extended by their last value."""
+    n = max(len(c) for c in curves)
+    out = np.full((len(curves), n), np.nan)
+    for i, c in enumerate(curves):
+        c = np.where(np.isfinite(c), c, np.nan)
+        out[i, : len(c)] = c
+        out[i, len(c):] = c[-1] if len(c) else np.nan
+    return out
+
+
+def convergence_figure(trials: pd.DataFrame, colours: Mapping[str, str],
+                       title: str) -> Figure | None:
+    """Median and interquartile band of the best cost per iteration, per planner (None without
+    data). The cost is the length on a static env, the local planner's f on a dynamic one.
+
+    With several scenarios each curve is divided by its scenario's octile optimum.
+    """
+    with_curve = trials[trials["convergence"].map(lambda c: c is not None and len(c) > 0)]
+    if with_curve.empty:
+        return None
+    relative = (with_curve["scenario_id"].nunique() > 1
+                and with_curve["optimal_length"].notna().all())
+    fig = _figure(5.5, 3.6)
+    ax = fig.subplots()
+    for planner, g in with_curve.groupby("planner", sort=True):
+        scale = g["optimal_length"].to_numpy(float) if relative else np.ones(len(g))
+        curves = _padded([np.asarray(c, float) / s
+                          for c, s in zip(g["convergence"], scale, strict=True)])
+        it = np.arange(1, curves.shape[1] + 1)
+        with np.errstate(all="ignore"):
+            median = np.nanmedian(curves, axis=0)
+            q1, q3 = np.nanpercentile(curves, [25, 75], axis=0)
+        ax.plot(it, median, color=colours[planner], linewidth=1.8,
+                linestyle=linestyle(colours, planner), label=f"{planner} (n={len(g)})")
+        ax.fill_between(it, q1, q3, color=colours[planner], alpha=0.25, linewidth=0)
+    ax.set_xlabel("iteration")
+    dynamic = str(with_curve["env_kind"].iloc[0]) == "dynamic"
+    ax.set_ylabel("best f of the local plans so far" if dynamic else
+                  "best length / octile optimum" if relative else "best length so far")
+    ax.grid(color="#e0e0e0", linewidth=0.5)
+    ax.legend(loc="upper right")
+    ax.set_title(title)
+    return fig
+
+
+def boxplot_figure(trials: pd.DataFrame, colours: Mapping[str, str], title: str) -> Figure:
+    """Box plots per planner of length (or suboptimality, with several scenarios), time and f."""
+    planners = sorted(trials["planner"].unique())
+    relative = trials["scenario_id"].nunique() > 1 and trials["optimal_length"].notna().all()
+    panels = [("length", "length / octile optimum - 1 (%)" if relative else "length")]
+    panels.append(("time_ms", "planning time (ms)"))
+    if "evaluation_f" in trials and trials["evaluation_f"].notna().any():
+        panels.append(("evaluation_f", "evaluation value f"))
+    fig = _figure(3.6 * len(panels), 1.2 + 0.35 * len(planners))
+    axes = np.atleast_1d(fig.subplots(1, len(panels), sharey=True))
+    rng = np.random.default_rng(0)  # jitter of the points: fixed
+    for ax, (metric, label) in zip(axes, panels, strict=True):
+        data = []
+        for planner in planners:
+            g = trials[trials["planner"] == planner]
+            v = metric_values(g, metric)
+            if relative and metric == "length":
+                v = (v / g.loc[v.index, "optimal_length"] - 1.0) * 100.0
+            data.append(stats.clean(v))
+        positions = np.arange(1, len(planners) + 1)
+        boxes = ax.boxplot([d if d.size else [np.nan] for d in data], positions=positions,
+                           orientation="horizontal", widths=0.6, patch_artist=True,
+                           showfliers=False, medianprops={"color": "black"})
+        for patch, planner in zip(boxes["boxes"], planners, strict=True):
+            patch.set_facecolor(colours[planner])
+            patch.set_alpha(0.6)
+        for pos, d in zip(positions, data, strict=True):
+            if d.size:
+                ax.scatter(d, pos + rng.uniform(-0.18, 0.18, d.size), s=6, color="black",
+                           alpha=0.6, zorder=3, linewidths=0)
+        if metric in ("time_ms", "evaluation_f"):  # log scale when they span a factor > 20
+            _log_axis(ax, "x", np.concatenate(data))
+        ax.set_xlabel(label)
+        ax.grid(axis="x", color="#e0e0e0", linewidth=0.5)
+    axes[0].set_yticks(np.arange(1, len(planners) + 1),
+                       [f"{p} ({int(trials.loc[trials['planner'] == p, 'measured'].sum())}/"
+                        f"{int((trials['planner'] == p).sum())})" for p in planners])
+    axes[0].invert_yaxis()
+    fig.suptitle(title)
+    return fig
+
+
+def ecdf_figure(trials: pd.DataFrame, colours: Mapping[str, str], title: str) -> Figure | None:
+    """ECDF of suboptimality against the octile optimum per planner (failures keep it below 1)."""
+    t = trials[trials["optimal_length"].notna()]
+    if t.empty:
+        return None
+    fig = _figure(5.5, 3.6)
+    ax = fig.subplots()
+    for planner, g in t.groupby("planner", sort=True):
+        v = np.sort(stats.clean(metric_values(g, "length") / g["optimal_length"] - 1.0) * 100.0)
+        if not v.size:
+            continue
+        y = np.arange(1, v.size + 1) / len(g)
+        ax.step(np.concatenate([[v[0]], v]), np.concatenate([[0.0], y]), where="post",
+                color=colours[planner], linewidth=1.6, linestyle=linestyle(colours, planner),
+                label=f"{planner} ({v.size}/{len(g)})")
+    ax.set_xlabel("length / octile optimum - 1 (%)")
+    ax.set_ylabel("fraction of trials")
+    ax.set_ylim(0, 1.02)
+    ax.grid(color="#e0e0e0", linewidth=0.5)
+    ax.legend(loc="lower right")
+    ax.set_title(title)
+    return fig
+
+
+def time_vs_size_figure(trials: pd.DataFrame, colours: Mapping[str, str]) -> Figure | None:
+    """Median planning time against map cells (W x H) per planner, over the envs a sweep ran at
+    several sizes (e.g. a generator env with ``env.params.width=32,64,128``); else None."""
+    if "width" not in trials:
+        return None
+    t = trials[trials["success"] & trials["width"].notna() & (trials["env_kind"] == "static")]
+    t = t.assign(cells=t["width"] * t["height"], time_ms=t["time_s"] * 1000.0)
+    varied = t.groupby("env_name")["cells"].nunique()  # an env run at several sizes
+    t = t[t["env_name"].isin(varied.index[varied > 1])]
+    if t.empty:
+        return None
+    fig = _figure(5.5, 3.8)
+    ax = fig.subplots()
+    for planner, g in t.groupby("planner", sort=True):
+        med = g.groupby("cells", sort=True)["time_ms"].median()
+        ax.scatter(g["cells"], g["time_ms"], s=5, color=colours[planner], alpha=0.3, linewidths=0)
+        ax.plot(med.index, med.to_numpy(), marker="o", markersize=3, color=colours[planner],
+                linewidth=1.4, linestyle=linestyle(colours, planner), label=planner)
+    _log_axis(ax, "x", t["cells"].to_numpy(float))
+    _log_axis(ax, "y", t["time_ms"].to_numpy(float))
+    ax.set_xlabel("map cells (width x height)")
+    ax.set_ylabel("planning time (ms)")
+    ax.grid(color="#e0e0e0", linewidth=0.5, which="both")
+    ax.legend(loc="upper left")
+    ax.set_title("Planning time against map size (medians; points are trials)")
+    return fig

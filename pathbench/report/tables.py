@@ -1,0 +1,409 @@
+"""The report's tables, built from a prepared trials table (``report.sweep.prepare``).
+
+Every statistic is over a planner's *successful* trials (on a dynamic env also the travels
+that reached the goal but collided, as the paper reports them; their collisions are counted
+apart); the success rate stands next to it, and failures have a table of their own, so no
+planner is dropped. Rows are sorted
+(env, planner, ...), so the same trials give the same tables.
+
+How two planners are compared on an env depends on how its trials pair up:
+
+- a dynamic env: trial t of every planner meets the same world (the same ``env_seed``),
+  so the unit is (scenario, trial), paired;
+- a static env with several scenarios: the unit is the scenario (a planner's mean over
+  its trials there), paired by scenario; repeated trials of one query are not independent units;
+- a static env with one scenario: the trials differ only in the planners' own seeds, so
+  they are independent samples, compared unpaired.
+
+Paired units: Wilcoxon signed-rank; unpaired: Mann-Whitney U; Holm's correction over all
+pairs of planners within each (env, metric); Vargha-Delaney A12 (for paired units, over the
+pairs: P(a_i > b_i) + P(a_i = b_i) / 2); seeded bootstrap CIs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import numpy as np
+import pandas as pd
+
+from pathbench.report import paper_values, stats
+from pathbench.results import STATUSES
+
+ALPHA = 0.05
+# metric -> (column, scale): what the tables call a metric and how it is read from a trial.
+METRICS: dict[str, tuple[str, float]] = {
+    "length": ("length", 1.0),
+    "time_ms": ("time_s", 1000.0),
+    "evaluation_f": ("evaluation_f", 1.0),
+    "collisions": ("collisions", 1.0),
+}
+# dynamic-env columns, when recorded
+DYNAMIC_EXTRAS = ("evaluation_f", "collisions", "replans", "waits", "min_clearance_dynamic")
+PAIRED_TRIAL = "paired (scenario, trial)"
+PAIRED_SCENARIO = "paired (scenario)"
+UNPAIRED = "unpaired"
+
+
+@dataclass(frozen=True)
+class ReportTable:
+    """A table to render: raw values, per-column float formats, a title and a note.
+
+    ``frame`` columns are strings, or (group, label) pairs for grouped headers; ``formats``
+    maps a column (or a grouped column's label) to a format spec for its floats.
+    """
+
+    name: str
+    title: str
+    frame: pd.DataFrame
+    formats: Mapping[str, str] = field(default_factory=dict)
+    note: str = ""
+
+    def format_of(self, column: object) -> str:
+        key = column[-1] if isinstance(column, tuple) else column
+        return self.formats.get(str(column), self.formats.get(str(key), ".3f"))
+
+
+def has_values(trials: pd.DataFrame, column: str) -> bool:
+    """True when ``column`` exists and holds at least one non-missing value."""
+    return column in trials and bool(trials[column].notna().any())
+
+
+def metric_values(g: pd.DataFrame, metric: str) -> pd.Series:
+    """A metric over the measured trials of ``g`` (same index), in the report's units."""
+    column, scale = METRICS[metric]
+    ok = g[g["measured"]]
+    if column not in ok:
+        return pd.Series(dtype=float)
+    return pd.to_numeric(ok[column], errors="coerce").astype(float) * scale
+
+
+def metrics_for(g: pd.DataFrame) -> list[str]:
+    """The metrics an env's trials can be compared on (those recorded)."""
+    return [m for m, (col, _) in METRICS.items() if has_values(g[g["measured"]], col)]
+
+
+def design_of(g: pd.DataFrame) -> str:
+    """How an env's trials pair up across planners (module docstring)."""
+    if str(g["env_kind"].iloc[0]) == "dynamic":
+        return PAIRED_TRIAL
+    return PAIRED_SCENARIO if g["scenario_id"].nunique() > 1 else UNPAIRED
+
+
+def _units(g: pd.DataFrame, metric: str, design: str) -> pd.Series:
+    """One planner's values per comparison unit: indexed by the pairing key, or by position."""
+    values = metric_values(g, metric)
+    ok = g.loc[values.index]
+    if design == PAIRED_SCENARIO:
+        return values.groupby(ok["scenario_id"].to_numpy(), sort=True).mean()
+    if design == PAIRED_TRIAL:
+        key = pd.MultiIndex.from_arrays([ok["scenario_id"], ok["trial"], ok["env_seed"]])
+        return pd.Series(values.to_numpy(), index=key).groupby(level=[0, 1, 2], sort=True).mean()
+    return values.reset_index(drop=True)
+
+
+def _mean(a: np.ndarray) -> float:
+    return float(np.mean(a)) if a.size else float("nan")
+
+
+def _best_hits(ok: pd.DataFrame) -> int:
+    """Successful trials whose length equals the planner's best on that scenario (to 1e-9)."""
+    hits = 0
+    for _, g in ok.groupby("scenario_id", sort=True):
+        lengths = g["length"].to_numpy(float)
+        hits += int(np.isclose(lengths, lengths.min(), rtol=1e-9, atol=0.0).sum())
+    return hits
+
+
+def summary(trials: pd.DataFrame) -> ReportTable:
+    """One row per env x planner: success, length statistics, suboptimality, costs."""
+    extras = [c for c in DYNAMIC_EXTRAS if has_values(trials, c)]
+    rows = []
+    for (env, planner), g in trials.groupby(["env", "planner"], sort=True):
+        ok = g[g["measured"]]
+        length = stats.clean(ok["length"])
+        low, high = stats.bootstrap_mean_ci(length)
+        row = {
+            "env": env, "planner": planner, "trials": len(g),
+            "success_%": 100.0 * int(g["success"].sum()) / len(g),
+            "mean": _mean(length), "ci95_low": low, "ci95_high": high,
+            "std": float(np.std(length, ddof=1)) if length.size > 1 else float("nan"),
+            "median": float(np.median(length)) if length.size else float("nan"),
+            "best": float(length.min()) if length.size else float("nan"),
+            "worst": float(length.max()) if length.size else float("nan"),
+            "at_best": _best_hits(ok),
+            "subopt_%": 100.0 * _mean(stats.clean(ok["suboptimality"])),
+            "subopt_anyangle_%": 100.0 * _mean(stats.clean(ok["suboptimality_anyangle"])),
+            "time_ms": _mean(stats.clean(ok["time_s"] * 1000.0)),
+            "expansions": _mean(stats.clean(ok["expansions"])),
+            "iterations": _mean(stats.clean(ok["iterations"])),
+        }
+        for column in extras:
+            row[column] = _mean(stats.clean(pd.to_numeric(ok[column], errors="coerce")))
+        rows.append(row)
+    formats = {"success_%": ".1f", "subopt_%": ".2f", "subopt_anyangle_%": ".2f",
+               "time_ms": ".3f", "expansions": ".1f", "iterations": ".1f", "collisions": ".2f",
+               "replans": ".2f", "waits": ".2f", "min_clearance_dynamic": ".3f"}
+    return ReportTable("summary", "Summary per env and planner",
+                       pd.DataFrame(rows), formats,
+                       note="Statistics over successful trials (on dynamic envs also travels "
+                            "that reached the goal after a collision; success_% counts only "
+                            "collision-free arrivals); ci95 is a seeded BCa "
+                            "bootstrap 95% interval of the mean; at_best counts trials that "
+                            "reached the planner's own best length on their scenario; subopt_% "
+                            "is the mean excess over the octile optimum, subopt_anyangle_% over "
+                            "the exact any-angle optimum.")
+
+
+def pairwise(trials: pd.DataFrame) -> ReportTable:
+    """Every pair of planners on every env and metric: test, Holm-adjusted p, A12, CI of diff."""
+    rows = []
+    for env, ge in trials.groupby("env", sort=True):
+        design = design_of(ge)
+        planners = sorted(ge["planner"].unique())
+        for metric in metrics_for(ge):
+            units = {p: _units(ge[ge["planner"] == p], metric, design) for p in planners}
+            family = []
+            for a, b in combinations(planners, 2):
+                ua, ub = units[a], units[b]
+                if design == UNPAIRED:
+                    x, y = ua.to_numpy(float), ub.to_numpy(float)
+                    test = stats.mann_whitney(x, y)
+                else:
+                    common = ua.index.intersection(ub.index).sort_values()
+                    x, y = ua.loc[common].to_numpy(float), ub.loc[common].to_numpy(float)
+                    test = stats.wilcoxon_paired(x, y)
+                low, high = stats.bootstrap_diff_ci(x, y, paired=design != UNPAIRED)
+                a12 = stats.a12(x, y) if design == UNPAIRED else stats.a12_paired(x, y)
+                family.append({
+                    "env": env, "metric": metric, "a": a, "b": b, "design": design,
+                    "n_a": int(x.size), "n_b": int(y.size), "mean_a": _mean(x), "mean_b": _mean(y),
+                    "diff": _mean(x) - _mean(y) if x.size and y.size else float("nan"),
+                    "diff_ci_low": low, "diff_ci_high": high, "test": test.test,
+                    "statistic": test.statistic, "p": test.p, "a12": a12,
+                    "effect": stats.a12_magnitude(a12),
+                })
+            for row, adjusted in zip(family, stats.holm([r["p"] for r in family]), strict=True):
+                row["p_holm"] = adjusted
+                row["verdict"] = _verdict(row)
+            rows.extend(family)
+    columns = ["env", "metric", "a", "b", "design", "n_a", "n_b", "mean_a", "mean_b", "diff",
+               "diff_ci_low", "diff_ci_high", "test", "statistic", "p", "p_holm", "a12", "effect",
+               "verdict"]
+    formats = {"statistic": ".1f", "p": ".3g", "p_holm": ".3g", "a12": ".2f"}
+    return ReportTable("pairwise", "Pairwise comparisons (Holm-adjusted within env and metric)",
+                       pd.DataFrame(rows, columns=columns), formats,
+                       note="a vs b on measured trials (as in the summary). diff = mean_a - "
+                            "mean_b with a seeded "
+                            "bootstrap 95% CI; A12 = P(a > b) + P(a = b)/2, over the pairs in "
+                            "paired designs (below 0.5: a lower). Paired designs: Wilcoxon "
+                            "signed-rank on the units both planners solved; unpaired: "
+                            "Mann-Whitney U. 'identical': every pair (or value) ties.")
+
+
+def _verdict(row: Mapping[str, object]) -> str:
+    if row["test"] == "identical":
+        return "identical"
+    if row["test"] == "none":
+        return "no data"
+    if float(row["p_holm"]) < ALPHA:
+        return "a < b" if float(row["diff"]) < 0 else "a > b"
+    return "n.s."
+
+
+def paper_layout(trials: pd.DataFrame, env: str, planners: list[str] | None = None,
+                 name: str | None = None, title: str | None = None,
+                 seconds: bool = False) -> ReportTable:
+    """The paper's layout: a row per trial, an Average row, and per planner Length and Time
+    (static envs; Tables 1-2) or Length and Evaluation value f (dynamic envs; Tables 3-4).
+
+    A failed trial shows its status instead of numbers (a dynamic travel that collided keeps
+    them, with a Collisions column); the Average is over measured trials, and a Success row
+    appears when any trial failed. Times in ms, or in s (the paper's unit).
+    """
+    ge = trials[trials["env"] == env]
+    planners = sorted(ge["planner"].unique()) if planners is None else list(planners)
+    dynamic = not ge.empty and str(ge["env_kind"].iloc[0]) == "dynamic"
+    with_f = dynamic and has_values(ge, "evaluation_f")
+    metrics = ["length", "evaluation_f" if with_f else "time_ms"]
+    if dynamic and has_values(ge, "collisions"):
+        metrics.append("collisions")
+    labels = {"length": "Length", "time_ms": "Time/s" if seconds else "Time/ms",
+              "evaluation_f": "Evaluation value f", "collisions": "Collisions"}
+    keys = sorted({(int(s), int(t), int(e)) for s, t, e in
+                   zip(ge["scenario_id"], ge["trial"], ge["env_seed"], strict=True)})
+    several = len({k[0] for k in keys}) > 1
+    number, seen = [], {}  # the run's number within its scenario, as the paper counts runs
+    for k in keys:
+        seen[k[0]] = seen.get(k[0], 0) + 1
+        number.append(str(seen[k[0]]))
+    frame = pd.DataFrame({("", "Number"): number}, dtype=object)
+    if several:
+        frame.insert(0, ("", "Scenario"), [str(k[0]) for k in keys])
+    averages: dict[tuple[str, str], object] = {("", "Number"): "Average"}
+    success: dict[tuple[str, str], object] = {("", "Number"): "Success"}
+    any_failed = False
+    for planner in planners:
+        g = ge[ge["planner"] == planner]
+        by_key = {(int(r.scenario_id), int(r.trial), int(r.env_seed)): r for r in g.itertuples()}
+        for metric in metrics:
+            column, scale = METRICS[metric]
+            if seconds and metric == "time_ms":
+                scale = 1.0
+            cells: list[object] = []
+            for key in keys:
+                r = by_key.get(key)
+                if r is None:
+                    cells.append("missing")
+                elif not r.measured:
+                    cells.append(str(r.status))
+                else:
+                    value = getattr(r, column, float("nan"))
+                    if pd.isna(value):
+                        cells.append(float("nan"))
+                    else:
+                        cells.append(int(value) if metric == "collisions" else float(value) * scale)
+            frame[(planner, labels[metric])] = pd.Series(cells, dtype=object)
+            average = _mean(stats.clean(metric_values(g, metric)))
+            if seconds and metric == "time_ms":
+                average /= 1000.0
+            averages[(planner, labels[metric])] = average
+            n_ok = int(g["success"].sum())
+            success[(planner, labels[metric])] = f"{n_ok}/{len(g)}"
+            any_failed |= n_ok < len(keys)
+    tail = [averages, success] if any_failed else [averages]
+    frame = pd.concat([frame, pd.DataFrame(tail, dtype=object)], ignore_index=True)
+    frame = frame.fillna("")
+    frame.columns = pd.MultiIndex.from_tuples(frame.columns)
+    return ReportTable(name or f"trials_{env}", title or f"Trials on {env} (the paper's layout)",
+                       frame, {"Length": ".3f", "Time/ms": ".3f", "Time/s": ".4f",
+                               "Evaluation value f": ".3f", "Collisions": ".2f"})
+
+
+def paper_comparison(trials: pd.DataFrame, pairs: ReportTable) -> ReportTable:
+    """The paper's averages (Tables 1-4) next to ours, and whether each claimed gain reproduces."""
+    p = pairs.frame
+    rows = []
+    for table in paper_values.TABLES:
+        ge = trials[trials["env"] == table.env]
+        for metric in table.metrics:
+            ours_metric = "time_ms" if metric == paper_values.TIME else metric
+            scale = 1e-3 if metric == paper_values.TIME else 1.0  # ours in the paper's unit
+            base = table.averages[table.baseline][metric]
+            prop = table.averages[table.proposed][metric]
+            ours = {}
+            for planner in (table.baseline, table.proposed):
+                v = stats.clean(metric_values(ge[ge["planner"] == planner], ours_metric)) * scale
+                ours[planner] = _mean(v)
+            ob, op = ours[table.baseline], ours[table.proposed]
+            match = p[(p["env"] == table.env) & (p["metric"] == ours_metric)
+                      & (((p["a"] == table.baseline) & (p["b"] == table.proposed))
+                         | ((p["a"] == table.proposed) & (p["b"] == table.baseline)))]
+            p_holm = float(match["p_holm"].iloc[0]) if len(match) else float("nan")
+            rows.append({
+                "table": f"Table {table.number}", "env": table.env,
+                "metric": paper_values.METRIC_LABELS[metric],
+                "baseline": table.baseline, "proposed": table.proposed,
+                "paper_baseline": base, "paper_proposed": prop,
+                "paper_change_%": 100.0 * (prop - base) / base,
+                "ours_baseline": ob, "ours_proposed": op,
+                "ours_change_%": 100.0 * (op - ob) / ob if np.isfinite(ob) and ob else float("nan"),
+                "p_holm": p_holm,
+                "reproduces": _reproduces(base, prop, ob, op, p_holm),
+            })
+    formats = {"paper_baseline": ".5g", "paper_proposed": ".5g", "ours_baseline": ".5g",
+               "ours_proposed": ".5g", "paper_change_%": ".2f", "ours_change_%": ".2f",
+               "p_holm": ".3g"}
+    return ReportTable("paper_vs_pathbench", "The paper's averages vs pathbench's",
+                       pd.DataFrame(rows), formats,
+                       note="change_% = (proposed - baseline) / baseline; negative is the "
+                            "paper's claimed improvement. reproduces: yes = same direction and "
+                            "Holm-adjusted p < 0.05; direction only = same direction, not "
+                            "significant. The paper's times are MATLAB 2017b seconds; compare "
+                            "their direction, not their size.")
+
+
+def best_hits_comparison(trials: pd.DataFrame) -> ReportTable:
+    """The paper's "found the optimal path k times" (Tables 1-2) next to our best length and
+    the number of runs that reached it."""
+    rows = []
+    for table in paper_values.TABLES:
+        for planner, (best, hits) in sorted((table.best_hits or {}).items()):
+            g = trials[(trials["env"] == table.env) & (trials["planner"] == planner)]
+            ok = g[g["measured"]]
+            rows.append({"table": f"Table {table.number}", "env": table.env, "planner": planner,
+                         "paper_best": best, "paper_runs_at_best": f"{hits}/10",
+                         "ours_best": float(ok["length"].min()) if len(ok) else float("nan"),
+                         "ours_runs_at_best": f"{_best_hits(ok)}/{len(g)}" if len(g)
+                         else "not run"})
+    return ReportTable("paper_best_hits", "Runs that reached the best length found",
+                       pd.DataFrame(rows), {"paper_best": ".3f", "ours_best": ".3f"},
+                       note="The paper's counts are from its text (section 4.1); ours count the "
+                            "runs within 1e-9 of the planner's own best length on the env.")
+
+
+def _reproduces(base: float, prop: float, ours_base: float, ours_prop: float, p_holm: float) -> str:
+    if not (np.isfinite(ours_base) and np.isfinite(ours_prop)):
+        return "not run"
+    claimed, ours = np.sign(prop - base), np.sign(round(ours_prop - ours_base, stats.DECIMALS))
+    if ours == 0:
+        return "no (equal)"
+    if ours != claimed:
+        return "no (opposite)"
+    return "yes" if p_holm < ALPHA else "direction only"
+
+
+def failures(trials: pd.DataFrame) -> ReportTable:
+    """Per env x planner that ran, trials by status and the most common error; the note names
+    the env x planner pairs of the sweep that did not run."""
+    rows = []
+    for (env, planner), g in trials.groupby(["env", "planner"], sort=True):
+        counts = g["status"].astype(str).value_counts()
+        errors = g.loc[g["status"] != "ok", "error"].dropna().astype(str)
+        errors = errors[errors != ""]
+        top = ""
+        if len(errors):
+            count, text = sorted((-n, e) for e, n in errors.value_counts().items())[0]
+            top = f"{-count}x {text[:80]}"
+        row = {"env": env, "planner": planner, "trials": len(g)}
+        row.update({s: int(counts.get(s, 0)) for s in STATUSES})
+        row["success_%"] = 100.0 * int(g["success"].sum()) / len(g)
+        row["most_common_error"] = top
+        rows.append(row)
+    planners = sorted(trials["planner"].unique())
+    missing = []
+    for env, g in trials.groupby("env", sort=True):
+        absent = [p for p in planners if p not in set(g["planner"])]
+        if absent:
+            missing.append(f"{env}: {', '.join(absent)}")
+    note = "Not run: " + "; ".join(missing) + "." if missing else "Every planner ran on every env."
+    return ReportTable("failures", "Failures and missing runs", pd.DataFrame(rows),
+                       {"success_%": ".1f"}, note=note)
+
+
+def by_bucket(trials: pd.DataFrame) -> ReportTable | None:
+    """MovingAI runs by difficulty bucket (None when no trial has a bucket)."""
+    t = trials[trials["bucket"].notna()]
+    if t.empty:
+        return None
+    rows = []
+    for (env, bucket, planner), g in t.groupby(["env", "bucket", "planner"], sort=True):
+        ok = g[g["measured"]]
+        sub = stats.clean(ok["suboptimality"]) * 100.0
+        rows.append({
+            "env": env, "bucket": int(bucket), "planner": planner,
+            "scenarios": int(g["scenario_id"].nunique()), "trials": len(g),
+            "success_%": 100.0 * int(g["success"].sum()) / len(g),
+            "length": _mean(stats.clean(ok["length"])),
+            "optimal": _mean(stats.clean(g.groupby("scenario_id")["optimal_length"].first())),
+            "subopt_mean_%": _mean(sub),
+            "subopt_median_%": float(np.median(sub)) if sub.size else float("nan"),
+            "subopt_max_%": float(sub.max()) if sub.size else float("nan"),
+            "time_ms": _mean(stats.clean(ok["time_s"] * 1000.0)),
+        })
+    return ReportTable("buckets", "MovingAI results by difficulty bucket", pd.DataFrame(rows),
+                       {"success_%": ".1f", "subopt_mean_%": ".2f", "subopt_median_%": ".2f",
+                        "subopt_max_%": ".2f"},
+                       note="Suboptimality against the published octile optimum of each scenario.")

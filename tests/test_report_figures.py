@@ -1,0 +1,120 @@
+"""Report figures and files: written, non-empty, and the same bytes when rendered twice."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pathbench.maps import paper
+from pathbench.report import figures, render
+from pathbench.report.sweep import MapView, Sweep, prepare
+from pathbench.results import records_to_frame
+
+DATA = Path(__file__).resolve().parent / "data" / "report"
+
+
+def synthetic_sweep() -> Sweep:
+    """The synthetic trials, with straight-ish paths on env1 and env1's map to draw them on."""
+    with open(DATA / "trials.jsonl", encoding="utf-8") as f:
+        trials = prepare(records_to_frame(json.loads(line) for line in f))
+    env1 = paper.PAPER_ENVS["env1"]()
+    on_env1 = trials.index[(trials["env"] == "env1") & trials["success"]]
+    start, goal = np.asarray(env1.start, float), np.asarray(env1.goal, float)
+    trials["path_x"] = pd.Series([None] * len(trials), dtype=object)
+    trials["path_y"] = pd.Series([None] * len(trials), dtype=object)
+    for i in on_env1:
+        bend = 2.0 + 0.2 * int(trials.at[i, "trial"])
+        trials.at[i, "path_x"] = [start[0], start[0] + bend, goal[0]]
+        trials.at[i, "path_y"] = [start[1], goal[1] - bend, goal[1]]
+    view = MapView(env1.grid, start, goal)
+    return Sweep(trials, maps={("env1", 0): view, ("dyn_env1", 0): view})
+
+
+EXPECTED = {"paths_env1", "paths_dyn_env1", "convergence_env1", "box_env1", "box_dyn_env1",
+            "box_movingai", "ecdf_movingai"}
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    sweep = synthetic_sweep()
+    first, second = tmp_path_factory.mktemp("first"), tmp_path_factory.mktemp("second")
+    render.write_report(sweep, first)
+    render.write_report(sweep, second)
+    return first, second
+
+
+def test_figures_are_written_and_not_empty(rendered: tuple[Path, Path]):
+    out = rendered[0] / "figures"
+    written = {p.stem for p in out.glob("*.png")}
+    assert written == EXPECTED  # no convergence data on dyn_env1 / movingai, one map size only
+    for stem in EXPECTED:
+        png, svg = (out / f"{stem}.png").read_bytes(), (out / f"{stem}.svg").read_bytes()
+        assert png.startswith(b"\x89PNG") and len(png) > 5000
+        assert b"<svg" in svg[:2000] and len(svg) > 5000
+    readme = (rendered[0] / "README.md").read_text()
+    assert all(f"figures/{stem}.png" in readme for stem in EXPECTED)
+
+
+def test_rendering_twice_gives_the_same_bytes(rendered: tuple[Path, Path]):
+    first, second = rendered
+    files = sorted(p.relative_to(first) for p in first.rglob("*") if p.is_file())
+    assert {p.suffix for p in files} == {".md", ".tex", ".csv", ".png", ".svg"}
+    for rel in files:
+        assert (first / rel).read_bytes() == (second / rel).read_bytes(), rel
+    svg = (first / "figures" / "box_env1.svg").read_text()
+    assert "<dc:date>" not in svg
+
+
+def test_palette_is_fixed_and_distinct():
+    colours = figures.palette(["aco", "zz_plugin", "astar", "aco[beta=1.0]"])
+    assert colours["aco"] == figures.PLANNER_COLOURS["aco"]
+    assert colours["astar"] == figures.PLANNER_COLOURS["astar"]
+    assert len(set(colours.values())) == 4
+    assert figures.palette(["zz_plugin", "aco[beta=1.0]"]) == {
+        "aco[beta=1.0]": colours["aco[beta=1.0]"], "zz_plugin": colours["zz_plugin"]}
+
+
+def test_map_is_drawn_with_y_down_and_origin_top_left():
+    env1 = paper.PAPER_ENVS["env1"]()
+    fig = figures.Figure()
+    ax = fig.subplots()
+    figures.draw_map(ax, MapView(env1.grid, np.asarray(env1.start), np.asarray(env1.goal)))
+    image = ax.get_images()[0]
+    assert image.get_extent() == [0, env1.grid.width, env1.grid.height, 0]
+    assert ax.get_ylim() == (env1.grid.height, 0)  # y grows downwards
+    assert np.array_equal(image.get_array(), env1.grid.occupancy)  # row y at height y
+
+
+def test_obstacle_tracks_are_rebuilt_from_the_env_config():
+    pytest.importorskip("pathbench.dynamic")
+    from omegaconf import OmegaConf
+
+    from pathbench.dynamic import build_world
+    from pathbench.report.sweep import obstacle_tracks
+
+    conf = Path(__file__).resolve().parents[1] / "conf" / "env" / "dyn_env1.yaml"
+    cfg = OmegaConf.to_container(OmegaConf.load(conf))
+    env1 = paper.PAPER_ENVS["env1"]()
+    view = MapView(env1.grid, np.asarray(env1.start, float), np.asarray(env1.goal, float))
+    p, m = np.array([9.5, 15.5]), np.array([17.5, 23.5])
+    row = pd.Series({"env_config": json.dumps(cfg), "success": True, "env_seed": 7,
+                     "path_x": [5.4, 9.5, 17.5, 28.1], "path_y": [5.4, 15.5, 23.5, 28.1]})
+    (track,) = obstacle_tracks(row, view)
+    xy = np.column_stack([track["x"], track["y"]])
+    along = (xy - p) @ (m - p) / np.dot(m - p, m - p)
+    assert np.allclose(xy, p + along[:, None] * (m - p)) and along.min() >= 0 and along.max() <= 1
+    assert track["radius"] == 1.0 and not track["times_recorded"]
+    # the closest approach against the world at the robot's (constant-speed) position then
+    world = build_world("dyn_env1", cfg["dynamic"], view.grid, view.start, view.goal, 7)
+    points = np.column_stack([row["path_x"], row["path_y"]])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+    robot = np.array([np.interp(track["t"] * world.robot_speed, arc, points[:, k]) for k in (0, 1)])
+    assert np.allclose(robot, track["robot"])
+    centre = world.positions(track["t"])[0]
+    assert np.allclose(centre, track["centre"])
+    assert track["clearance"] == pytest.approx(np.hypot(*(robot - centre)) - 1.0)
+    assert track["clearance"] < 0  # robot and disc share the segment P-M: they meet
