@@ -6,6 +6,7 @@ evaluates them all, so the runner adds a column by adding an entry here.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -55,13 +56,20 @@ def min_clearance(grid: Grid, path: np.ndarray) -> float:
     p = np.ascontiguousarray(_as_path(path))
     if len(p) == 0:
         return float("nan")
+    centre_dist, near_x, near_y = _nearest_obstacles(grid)
+    return float(path_clearance(grid.occupancy, p, centre_dist, near_x, near_y))
+
+
+@functools.lru_cache(maxsize=16)
+def _nearest_obstacles(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distance transform of a grid (cached: a Grid is immutable, and trials reuse it)."""
     occ = grid.occupancy
     if occ.any():
         centre_dist, (near_y, near_x) = distance_transform_edt(~occ, return_indices=True)
     else:
         centre_dist = np.full(occ.shape, np.inf)
         near_y = near_x = np.zeros(occ.shape, dtype=np.int64)
-    return float(path_clearance(occ, p, centre_dist, near_x, near_y))
+    return centre_dist, near_x, near_y
 
 
 METRICS: dict[str, Callable[[Grid, np.ndarray], float]] = {
