@@ -1,9 +1,11 @@
-"""pathbench-tune in process: a tiny study into SQLite, resume, two workers, pruning, bad specs."""
+"""pathbench-tune in process: a tiny study into SQLite, resume, two workers, stale trials, pruning,
+bad specs."""
 
 from __future__ import annotations
 
 import copy
 import json
+import time
 
 import numpy as np
 import optuna
@@ -98,6 +100,28 @@ def test_two_workers_on_one_sqlite_study_finish_exactly_the_budget(tmp_path):
     study = study_of(cfg)
     assert [t.state for t in study.trials] == [TrialState.COMPLETE] * 10  # none more, none lost
     assert len({t.user_attrs["worker"] for t in study.trials}) == 2
+
+
+@pytest.mark.filterwarnings("ignore::optuna.exceptions.ExperimentalWarning",
+                            "ignore:Heartbeat of storage is supposed to be used:UserWarning")
+def test_a_running_trial_that_never_sent_a_heartbeat_is_failed_after_the_grace_period(tmp_path):
+    """Its worker died between optuna's ask and the first heartbeat: optuna alone never fails it."""
+    storage = open_storage(f"sqlite:///{tmp_path / 'study.db'}", heartbeat_interval_s=1,
+                           grace_period_s=2)
+    study = optuna.create_study(study_name="silent", storage=storage)
+    orphan, alive = study.ask(), study.ask()
+    started = time.monotonic()
+    while study.trials[orphan.number].state == TrialState.RUNNING:
+        assert time.monotonic() - started < 60
+        storage.record_heartbeat(alive._trial_id)  # the other trial's worker is alive
+        optuna.storages.fail_stale_trials(study)
+        time.sleep(0.05)
+    assert time.monotonic() - started > 2  # not before the grace period
+    trials = study.trials
+    assert trials[orphan.number].state == TrialState.FAIL
+    assert trials[alive.number].state == TrialState.RUNNING
+    assert [(t.state, t.system_attrs["failed_trial"]) for t in trials[2:]] == \
+        [(TrialState.WAITING, orphan.number)]  # re-queued once
 
 
 @pytest.fixture

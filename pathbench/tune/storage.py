@@ -5,8 +5,9 @@ connection waits up to ``lock_timeout_s`` for the file lock instead of failing w
 "database is locked"; the file is switched to write-ahead logging, so readers do not
 block the writer; every running trial records a heartbeat, and a trial whose worker died
 (no heartbeat for ``grace_period_s``) is failed and re-queued with the same parameters
-(``RetryHeartbeatStaleTrialCallback``). Finished trials are committed one by one, so a
-killed study loses only the trials that were running.
+(``RetryHeartbeatStaleTrialCallback``). That includes a trial whose worker died before its
+first heartbeat (:class:`HeartbeatStorage`). Finished trials are committed one by one, so
+a killed study loses only the trials that were running.
 
 PostgreSQL (``postgresql://user@host/db``) is the storage for workers on many machines.
 """
@@ -16,11 +17,15 @@ from __future__ import annotations
 import fcntl
 import os
 import sqlite3
+import time
 import warnings
 from pathlib import Path
 from typing import Any
 
 import optuna
+import sqlalchemy
+from optuna.storages._rdb.models import TrialHeartbeatModel
+from optuna.trial import TrialState
 
 try:  # optuna >= 4.9
     from optuna.storages import RetryHeartbeatStaleTrialCallback as _Retry
@@ -46,8 +51,36 @@ def sqlite_file(url: str) -> Path | None:
     return Path(url[len(prefix):])
 
 
+class HeartbeatStorage(optuna.storages.RDBStorage):
+    """optuna's RDBStorage; a running trial that never sent a heartbeat also goes stale.
+
+    optuna fails a running trial whose last heartbeat is older than the grace period, but
+    skips one with no heartbeat at all. A worker killed after its trial became running and
+    before the trial's heartbeat thread first wrote leaves such a trial, and it would stay
+    running forever: a worker waiting for the rest of the budget would wait forever. Here
+    it is stale once this process has seen it without a heartbeat for the grace period,
+    timed by this process's own clock (no clocks of two machines are compared).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        super().__init__(*args, **kwargs)
+        self._silent_since: dict[int, float] = {}  # trial id -> first seen with no heartbeat
+
+    def _get_stale_trial_ids(self, study_id: int) -> list[int]:
+        stale = super()._get_stale_trial_ids(study_id)
+        running = {t._trial_id for t in self.get_all_trials(study_id, deepcopy=False,
+                                                            states=(TrialState.RUNNING,))}
+        with self.engine.connect() as con:
+            beating = set(con.execute(sqlalchemy.select(TrialHeartbeatModel.trial_id).where(
+                TrialHeartbeatModel.trial_id.in_(running))).scalars())
+        now = time.monotonic()
+        self._silent_since = {i: self._silent_since.get(i, now) for i in running - beating}
+        grace = self.grace_period if self.grace_period is not None else 2 * self.heartbeat_interval
+        return stale + [i for i, since in self._silent_since.items() if now - since > grace]
+
+
 def open_storage(url: str, heartbeat_interval_s: int = 5, grace_period_s: int = 20,
-                 lock_timeout_s: float = 60.0, max_retry: int = 3) -> optuna.storages.RDBStorage:
+                 lock_timeout_s: float = 60.0, max_retry: int = 3) -> HeartbeatStorage:
     """An RDB storage with heartbeats and retry of trials whose worker died."""
     engine_kwargs: dict[str, Any] = {}
     path = sqlite_file(url)
@@ -63,7 +96,7 @@ def open_storage(url: str, heartbeat_interval_s: int = 5, grace_period_s: int = 
         engine_kwargs["pool_pre_ping"] = True
     with warnings.catch_warnings():  # heartbeats are "experimental" in optuna 4-5
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        return optuna.storages.RDBStorage(
+        return HeartbeatStorage(
             url, engine_kwargs=engine_kwargs, heartbeat_interval=int(heartbeat_interval_s),
             grace_period=int(grace_period_s), **{_RETRY_ARG: _Retry(max_retry=max_retry)})
 

@@ -8,8 +8,8 @@ A worker claims a trial under a file lock (count the finished and running trials
 the budget allows, optuna asks for a new trial, which is then running), so workers
 together never start more than the budget. When the rest of the budget is running in
 other workers, a worker waits for them: a trial whose worker was killed stops sending
-heartbeats, is failed after the grace period and re-queued with the same parameters,
-and the waiting worker then runs it.
+heartbeats (or never sent one), is failed after the grace period and re-queued with the
+same parameters, and the waiting worker then runs it.
 """
 
 from __future__ import annotations
