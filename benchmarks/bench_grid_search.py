@@ -13,8 +13,11 @@ ratio of medians against pathbench's ``astar`` measured side by side in this one
 
 What is timed (time.perf_counter, garbage collector off during each scenario):
   pathbench astar / jps    pb.make(...).plan(grid, start, goal): the public call, with
-                           query checks, rng set-up, path building and validation
-  astar_search / jps_search  the bare numba kernels on cell indices
+                           query checks, path building, validation and length
+  astar / jps kernel       the numba search plan() runs, on cell indices, in the per-grid
+                           workspace plan() reuses (astar_workspace_search on the padded
+                           grid, jps_workspace_search)
+  astar_search             the allocating kernel API (fresh padded grid and arrays per call)
   python-pathfinding       AStarFinder.find_path (octile heuristic, diagonal only when
                            both side cells are free); the node grid is built once per
                            map and cleaned up before each call, outside the timing
@@ -54,8 +57,9 @@ from pathfinding.core.heuristic import octile as pf_octile
 from pathfinding.finder.a_star import AStarFinder
 
 import pathbench as pb
-from pathbench.kernels.astar import astar_search
-from pathbench.kernels.jps import jps_search
+from pathbench.kernels.astar import astar_search, astar_workspace_search
+from pathbench.kernels.jps import jps_workspace_search
+from pathbench.planners.grid_search import SearchWorkspace
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "movingai"
 MAPS = {
@@ -118,15 +122,16 @@ class PathbenchPlan(Contender):
 
 
 class PathbenchKernel(Contender):
-    """A bare numba search kernel ``kernel(occ, sx, sy, gx, gy, *extra)``."""
+    """A bare numba search kernel; ``search(grid, ws, sx, sy, gx, gy)`` calls it, with a
+    workspace of its own made once per map (as plan() keeps one per grid and thread)."""
 
-    def __init__(self, grid: pb.Grid, name: str, kernel: Callable, *extra: float) -> None:
+    def __init__(self, grid: pb.Grid, name: str, search: Callable) -> None:
         super().__init__(grid)
-        self.name, self.kernel, self.extra = name, kernel, extra
+        self.name, self.search, self.ws = name, search, SearchWorkspace(grid)
 
     def prepare(self, sc: pb.Scenario) -> Call:
-        occ, (sx, sy), (gx, gy) = self.grid.occupancy, sc.start_cell, sc.goal_cell
-        return lambda: self.kernel(occ, sx, sy, gx, gy, *self.extra)
+        (sx, sy), (gx, gy) = sc.start_cell, sc.goal_cell
+        return lambda: self.search(self.grid, self.ws, sx, sy, gx, gy)
 
     def cells(self, result: tuple[np.ndarray, int]) -> np.ndarray:
         return result[0]
@@ -180,12 +185,30 @@ class PyAStar2d(Contender):
         return np.asarray(result)[:, ::-1]  # (row, column) -> (x, y)
 
 
+def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
+                 gy: int) -> tuple[np.ndarray, int]:
+    return astar_workspace_search(ws.padded, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
+                                  ws.stamp())
+
+
+def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
+               gy: int) -> tuple[np.ndarray, int]:
+    return jps_workspace_search(grid.occupancy, sx, sy, gx, gy, ws.g, ws.parent, ws.mark,
+                                ws.stamp())
+
+
+def astar_fresh(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
+                gy: int) -> tuple[np.ndarray, int]:
+    return astar_search(grid.occupancy, sx, sy, gx, gy, 1.0)
+
+
 def contenders(grid: pb.Grid) -> list[Contender]:
     return [
         PathbenchPlan(grid, "astar"),
-        PathbenchKernel(grid, "astar_search kernel", astar_search, 1.0),
+        PathbenchKernel(grid, "astar kernel", astar_kernel),
+        PathbenchKernel(grid, "astar_search (fresh arrays)", astar_fresh),
         PathbenchPlan(grid, "jps"),
-        PathbenchKernel(grid, "jps_search kernel", jps_search),
+        PathbenchKernel(grid, "jps kernel", jps_kernel),
         PythonPathfinding(grid),
         PyAStar2d(grid, core=False),
         PyAStar2d(grid, core=True),
@@ -200,16 +223,16 @@ def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:
 
 
 def check_lengths(cs: list[Contender], lengths: dict, cuts: dict, sc: pb.Scenario) -> None:
-    """Same-rule contenders agree with astar_search, which matches the MovingAI optimum."""
-    ours = lengths["astar_search kernel"][-1]
+    """Same-rule contenders agree with the astar kernel, which matches the MovingAI optimum."""
+    ours = lengths["astar kernel"][-1]
     assert abs(ours - sc.optimal_length) <= OPTIMUM_RTOL * sc.optimal_length + 1e-6, (
-        f"astar_search length {ours} != MovingAI optimum {sc.optimal_length} "
+        f"astar kernel length {ours} != MovingAI optimum {sc.optimal_length} "
         f"(scenario {sc.index})")
     for c in cs:
         if c.same_rule:
             assert cuts[c.name] == 0, f"{c.name} cut a corner (scenario {sc.index})"
             assert abs(lengths[c.name][-1] - ours) < SAME_RULE_ATOL, (
-                f"{c.name}: length {lengths[c.name][-1]}, astar_search {ours} "
+                f"{c.name}: length {lengths[c.name][-1]}, astar kernel {ours} "
                 f"(scenario {sc.index})")
 
 
@@ -277,7 +300,7 @@ def report(name: str, scenarios: list[pb.Scenario], m: dict) -> list[str]:
     ref = m["names"][0]
     per_query = {k: statistics.median(np.array(v) / np.array(m["times"][ref]))
                  for k, v in m["times"].items()}
-    ours = np.array(m["lengths"]["astar_search kernel"])
+    ours = np.array(m["lengths"]["astar kernel"])
     rows = []
     for k in m["names"]:
         rel = np.array(m["lengths"][k]) / ours
@@ -296,7 +319,7 @@ def notes(all_m: dict[str, dict]) -> list[str]:
     rows = []
     for mname, m in all_m.items():
         exp = ", ".join(f"{k.split()[0]} {statistics.median(v):.0f}"
-                        for k, v in m["expansions"].items())
+                        for k, v in m["expansions"].items() if k.endswith(" kernel"))
         rows.append(f"- {mname}: median expansions {exp}; python-pathfinding Grid.cleanup() "
                     f"between queries (not in its time above) {1e3 * m['pf_cleanup']:.2f} ms")
     return rows
@@ -311,17 +334,17 @@ def targets(all_m: dict[str, dict]) -> list[str]:
 
     for mname in all_m:
         pf = med(mname, "python-pathfinding A*") / med(mname, "pathbench astar plan()")
-        pfk = med(mname, "python-pathfinding A*") / med(mname, "astar_search kernel")
+        pfk = med(mname, "python-pathfinding A*") / med(mname, "astar kernel")
         rows.append(f"| astar >= 30x faster than python-pathfinding | {mname} | plan() {pf:.1f}x, "
                     f"kernel {pfk:.1f}x | {'met' if pf >= 30 else 'NOT met'} |")
     for mname in all_m:
         pa = med(mname, "pathbench astar plan()") / med(mname, "pyastar2d astar_path")
-        pak = med(mname, "astar_search kernel") / med(mname, "pyastar2d C core")
+        pak = med(mname, "astar kernel") / med(mname, "pyastar2d C core")
         rows.append(f"| astar within 1.5x of pyastar2d | {mname} | plan()/astar_path {pa:.2f}x, "
                     f"kernel/C core {pak:.2f}x | {'met' if pa <= 1.5 else 'NOT met'} |")
     if "den520d" in all_m:
         j = med("den520d", "pathbench jps plan()") / med("den520d", "pathbench astar plan()")
-        jk = med("den520d", "jps_search kernel") / med("den520d", "astar_search kernel")
+        jk = med("den520d", "jps kernel") / med("den520d", "astar kernel")
         rows.append(f"| jps faster than astar | den520d | plan() {j:.2f}x astar's time, "
                     f"kernel {jk:.2f}x | {'met' if j < 1 else 'NOT met'} |")
     return rows

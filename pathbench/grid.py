@@ -7,6 +7,7 @@ y is the row, the origin is the top-left corner of cell (0, 0), and cell (x, y) 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,7 +55,7 @@ class Grid:
     @staticmethod
     def cell_of(point: np.ndarray | tuple[float, float]) -> tuple[int, int]:
         """The cell (x, y) that contains a world point."""
-        return int(np.floor(point[0])), int(np.floor(point[1]))
+        return math.floor(point[0]), math.floor(point[1])
 
     @staticmethod
     def centre(cell: tuple[int, int]) -> np.ndarray:
@@ -63,20 +64,25 @@ class Grid:
 
     def check_point(self, point: object, name: str = "point") -> np.ndarray:
         """Return ``point`` as a float array, or raise if it is outside the map or blocked."""
-        p = np.asarray(point, dtype=float).reshape(-1)
-        if p.shape != (2,) or not np.all(np.isfinite(p)):
+        p = np.array(point, dtype=float).reshape(-1)  # a copy: writable, contiguous
+        if p.shape != (2,):
             raise InvalidQueryError(f"{name} must be two finite numbers (x, y), got {point!r}")
-        if not (0.0 <= p[0] < self.width and 0.0 <= p[1] < self.height):
+        x, y = float(p[0]), float(p[1])  # scalar tests: this runs twice per query
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise InvalidQueryError(f"{name} must be two finite numbers (x, y), got {point!r}")
+        h, w = self.occupancy.shape
+        if not (0.0 <= x < w and 0.0 <= y < h):
             raise InvalidQueryError(
-                f"{name} ({p[0]:g}, {p[1]:g}) is outside map {self.id!r}; expected "
-                f"0 <= x < {self.width} and 0 <= y < {self.height}")
-        cx, cy = self.cell_of(p)
+                f"{name} ({x:g}, {y:g}) is outside map {self.id!r}; expected "
+                f"0 <= x < {w} and 0 <= y < {h}")
+        cx, cy = math.floor(x), math.floor(y)
         if self.occupancy[cy, cx]:
             raise InvalidQueryError(
-                f"{name} ({p[0]:g}, {p[1]:g}) lies in blocked cell ({cx}, {cy}) of map {self.id!r}")
-        if not point_free(self.occupancy, float(p[0]), float(p[1])):
+                f"{name} ({x:g}, {y:g}) lies in blocked cell ({cx}, {cy}) of map {self.id!r}")
+        # Inside its free cell a point is free; on a cell boundary the neighbours decide.
+        if (x == cx or y == cy) and not point_free(self.occupancy, x, y):
             raise InvalidQueryError(
-                f"{name} ({p[0]:g}, {p[1]:g}) lies on a cell boundary between blocked cells of map "
+                f"{name} ({x:g}, {y:g}) lies on a cell boundary between blocked cells of map "
                 f"{self.id!r} (a corner squeezed by diagonal obstacles or the map's corner)")
         return p
 

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from pathbench.grid import Grid
-from pathbench.kernels.line_of_sight import first_bad_segment
+from pathbench.kernels.polyline import BAD_GOAL, BAD_START, NOT_FINITE, VALID, check_polyline
 
 _END_TOLERANCE = 1e-9
 
@@ -24,6 +25,9 @@ class PathCheck:
         return self.valid
 
 
+_VALID = PathCheck(True)
+
+
 def validate_path(grid: Grid, path: np.ndarray, start: np.ndarray | None = None,
                   goal: np.ndarray | None = None) -> PathCheck:
     """Check a polyline against ``grid``: shape, finiteness, endpoints, and every segment.
@@ -32,21 +36,34 @@ def validate_path(grid: Grid, path: np.ndarray, start: np.ndarray | None = None,
     point outside the map, and never squeezes through a corner between two diagonally
     blocked cells.
     """
+    return validate_and_measure(grid, path, start, goal)[0]
+
+
+def validate_and_measure(grid: Grid, path: np.ndarray, start: np.ndarray | None = None,
+                         goal: np.ndarray | None = None) -> tuple[PathCheck, float]:
+    """``validate_path``'s verdict and, for a valid path, its length (``path_length``;
+    ``inf`` otherwise), from one compiled pass (``polyline.check_polyline``)."""
     p = np.asarray(path, dtype=float)
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] == 0:
-        return PathCheck(False, f"path must be an N x 2 array with N >= 1, got shape {p.shape}")
-    if not np.all(np.isfinite(p)):
-        return PathCheck(False, "path contains NaN or infinite coordinates")
-    for name, end, point in (("start", start, p[0]), ("goal", goal, p[-1])):
-        if end is not None and np.max(np.abs(point - np.asarray(end, dtype=float))) > _END_TOLERANCE:
-            return PathCheck(False, f"path does not {'start' if name == 'start' else 'end'} at the "
-                                    f"{name} {tuple(np.round(end, 9))}: it {'starts' if name == 'start' else 'ends'} at "
-                                    f"{tuple(np.round(point, 9))}")
-    bad = int(first_bad_segment(grid.occupancy, np.ascontiguousarray(p)))
-    if bad >= 0:
-        a = p[bad]
-        b = p[min(bad + 1, len(p) - 1)]
-        return PathCheck(False, f"segment {bad} from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
-                                f"crosses a blocked cell, leaves the map or squeezes between "
-                                f"diagonal obstacles", bad)
-    return PathCheck(True)
+        shape = f"path must be an N x 2 array with N >= 1, got shape {p.shape}"
+        return PathCheck(False, shape), math.inf
+    p = np.ascontiguousarray(p)
+    s = (0.0, 0.0) if start is None else np.asarray(start, dtype=float).reshape(2)
+    g = (0.0, 0.0) if goal is None else np.asarray(goal, dtype=float).reshape(2)
+    status, bad, length = check_polyline(grid.occupancy, p, float(s[0]), float(s[1]),
+                                         start is not None, float(g[0]), float(g[1]),
+                                         goal is not None, _END_TOLERANCE)
+    if status == VALID:
+        return _VALID, length
+    if status == NOT_FINITE:
+        return PathCheck(False, "path contains NaN or infinite coordinates"), math.inf
+    if status in (BAD_START, BAD_GOAL):
+        end, point, word = (s, p[0], "start") if status == BAD_START else (g, p[-1], "end")
+        name = "start" if status == BAD_START else "goal"
+        return PathCheck(False, f"path does not {word} at the {name} {tuple(np.round(end, 9))}: "
+                                f"it {word}s at {tuple(np.round(point, 9))}"), math.inf
+    a = p[bad]
+    b = p[min(bad + 1, len(p) - 1)]
+    return PathCheck(False, f"segment {bad} from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
+                            f"crosses a blocked cell, leaves the map or squeezes between "
+                            f"diagonal obstacles", bad), math.inf

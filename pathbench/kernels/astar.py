@@ -2,54 +2,102 @@
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import heap_grow, heap_new, heap_pop, heap_push
-from pathbench.kernels.octile import COST, DX, DY, move_allowed, octile, trace_back
+from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
+from pathbench.kernels.polyline import tidy_polyline
 
 
 @nb.njit(cache=True)
 def astar_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int,
                  weight: float) -> tuple[np.ndarray, int]:
-    """Search from cell (sx, sy) to (gx, gy); ``weight`` scales the octile heuristic.
+    """Search from cell (sx, sy) to (gx, gy); ``weight`` (>= 0) scales the octile heuristic.
 
     weight = 1 is A* (optimal, the heuristic is consistent), weight = 0 is Dijkstra.
     Ties on f are broken towards the larger g. Returns (cells of the path, k x 2; empty if
-    there is none) and the number of expanded nodes.
+    there is none) and the number of expanded nodes. Allocates its arrays; planners reuse
+    theirs with ``astar_workspace_search``, which this calls.
     """
-    h, w = occ.shape
-    n = h * w
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, np.int64)
-    closed = np.zeros(n, np.bool_)
-    k1, k2, items = heap_new(1024)
-    start, goal = sy * w + sx, gy * w + gx
+    pad = padded(occ)
+    n = pad.size
+    return astar_workspace_search(pad, sx, sy, gx, gy, weight, np.empty(n), np.empty(n, np.int64),
+                                  np.zeros(n, np.int64), 1)
+
+
+@nb.njit(cache=True)
+def astar_workspace_search(pad: np.ndarray, sx: int, sy: int, gx: int, gy: int, weight: float,
+                           g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                           stamp: int) -> tuple[np.ndarray, int]:
+    """``astar_search`` on ``pad = octile.padded(occ)``, in caller-owned arrays.
+
+    ``g``, ``parent`` and ``mark`` have ``pad.size`` entries, indexed like ``pad.ravel()``,
+    and keep their contents between searches: ``mark[v] == stamp`` means v was reached in
+    this search (so ``g[v]`` and ``parent[v]`` are valid), ``stamp + 1`` that it is closed,
+    and anything smaller is left from an earlier search. So every entry of ``mark`` must be
+    below ``stamp``: raise the stamp by 2 per search and nothing is cleared between them.
+    Same results as a search in fresh arrays. The heap compares the keys (f, -g) as
+    integers (``heap.bits_key``), which orders them like the floats since f, g >= 0.
+    """
+    if not weight >= 0.0:
+        raise ValueError("astar: the heuristic weight must be >= 0")
+    wp = pad.shape[1]
+    blocked = pad.reshape(-1)
+    offset = DY * wp + DX
+    closed = stamp + 1
+    k1, k2, items = heap_new_bits(1024)
+    start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
-    size = heap_push(k1, k2, items, 0, weight * octile(sx, sy, gx, gy), 0.0, start)
+    mark[start] = stamp
+    h0 = weight * octile(sx, sy, gx, gy)
+    size = heap_push(k1, k2, items, 0, bits_key(h0), ~bits_key(0.0), start)
     expansions = 0
     while size > 0:
         node, _, size = heap_pop(k1, k2, items, size)
-        if closed[node]:
+        if mark[node] == closed:
             continue
-        closed[node] = True
+        mark[node] = closed
         expansions += 1
         if node == goal:
-            return trace_back(parent, goal, w), expansions
-        x, y = node % w, node // w
-        for d in range(8):
-            if not move_allowed(occ, x, y, DX[d], DY[d]):
+            cells = trace_back(parent, goal, wp)
+            cells -= 1  # padded -> map cells
+            return cells, expansions
+        x, y = node % wp - 1, node // wp - 1
+        gn = g[node]
+        if size + 8 > k1.shape[0]:  # room for this node's pushes
+            k1, k2, items = heap_grow(k1, k2, items)
+        for d in range(8):  # octile.move_allowed: a diagonal needs both side cells free
+            v = node + offset[d]
+            if blocked[v] or (d >= 4 and (blocked[node + DX[d]] or blocked[node + DY[d] * wp])):
                 continue
-            nx, ny = x + DX[d], y + DY[d]
-            nb_ = ny * w + nx
-            if closed[nb_]:
+            mv = mark[v]
+            if mv == closed:
                 continue
-            cand = g[node] + COST[d]
-            if cand < g[nb_]:
-                g[nb_] = cand
-                parent[nb_] = node
-                if size == k1.shape[0]:
-                    k1, k2, items = heap_grow(k1, k2, items)
-                size = heap_push(k1, k2, items, size, cand + weight * octile(nx, ny, gx, gy), -cand, nb_)
+            cand = gn + COST[d]
+            if mv != stamp or cand < g[v]:
+                g[v] = cand
+                parent[v] = node
+                mark[v] = stamp
+                f = cand + weight * octile(x + DX[d], y + DY[d], gx, gy)
+                size = heap_push(k1, k2, items, size, bits_key(f), ~bits_key(cand), v)
     return np.empty((0, 2), np.int64), expansions
+
+
+@nb.njit(cache=True)
+def astar_workspace_path(pad: np.ndarray, start: np.ndarray, goal: np.ndarray, weight: float,
+                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                         stamp: int) -> tuple[np.ndarray, int]:
+    """``astar_workspace_search`` between the cells of world points ``start`` and ``goal``
+    (x, y), returned as the world polyline the planners report: start, the cell centres,
+    goal, repeats dropped (``polyline.tidy_polyline``); 0 x 2 if there is no path. One
+    compiled call for what a planner's query needs."""
+    x0, y0, x1, y1 = start[0], start[1], goal[0], goal[1]
+    cells, expansions = astar_workspace_search(pad, math.floor(x0), math.floor(y0), math.floor(x1),
+                                               math.floor(y1), weight, g, parent, mark, stamp)
+    if cells.shape[0] == 0:
+        return np.empty((0, 2)), expansions
+    return tidy_polyline(cells, 0.5, x0, y0, x1, y1), expansions

@@ -1,26 +1,68 @@
 """Array binary min-heap for numba searches, ordered by (primary, secondary) keys.
 
 Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_grow``
-doubles the arrays when they fill.
+doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
+(``heap_new_bits``): the functions compile for either, and integer keys compare faster.
+``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
+whose keys are non-negative can use integer keys and pop in exactly the same order.
+
+Sifting moves entries into a hole and writes the moving entry once (the same
+comparisons, and so the same array, as swapping level by level); indices are unsigned,
+so numba emits no negative-index wraparound.
 """
 
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from llvmlite import ir
+from numba.core import types
+from numba.extending import intrinsic
+
+_0 = np.uint64(0)
+_1 = np.uint64(1)
+_2 = np.uint64(2)
 
 
 @nb.njit(cache=True)
 def heap_new(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Empty heap storage: primary keys, secondary keys, items."""
-    return np.empty(capacity, np.float64), np.empty(capacity, np.float64), np.empty(capacity, np.int64)
+    """Empty heap storage with float keys: primary keys, secondary keys, items."""
+    return np.empty(capacity), np.empty(capacity), np.empty(capacity, np.int64)
 
 
 @nb.njit(cache=True)
-def heap_grow(k1: np.ndarray, k2: np.ndarray, items: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Copies of the heap arrays with twice the capacity."""
+def heap_new_bits(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty heap storage with uint64 keys (see ``bits_key``): primary, secondary, items."""
+    key = np.uint64
+    return np.empty(capacity, key), np.empty(capacity, key), np.empty(capacity, np.int64)
+
+
+@intrinsic
+def _float_bits(typingctx, x):
+    """The IEEE-754 bit pattern of a float64, as a uint64 (an LLVM bitcast)."""
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.IntType(64))
+    return types.uint64(types.float64), codegen
+
+
+@nb.njit(cache=True, inline="always")
+def bits_key(x: float) -> np.uint64:
+    """A uint64 ordered like ``x`` for every float ``x >= 0`` (+0.0, not -0.0, and not NaN).
+
+    The bit pattern of a non-negative float grows with its value; ``~bits_key(x)``
+    orders the other way (larger ``x`` first).
+    """
+    return _float_bits(x)
+
+
+@nb.njit(cache=True)
+def heap_grow(k1: np.ndarray, k2: np.ndarray,
+              items: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Copies of the heap arrays with twice the capacity (same key types)."""
     n = k1.shape[0]
-    a, b, c = heap_new(2 * n)
+    a = np.empty(2 * n, k1.dtype)
+    b = np.empty(2 * n, k2.dtype)
+    c = np.empty(2 * n, items.dtype)
     a[:n] = k1
     b[:n] = k2
     c[:n] = items
@@ -28,50 +70,49 @@ def heap_grow(k1: np.ndarray, k2: np.ndarray, items: np.ndarray) -> tuple[np.nda
 
 
 @nb.njit(cache=True, inline="always")
-def _less(k1: np.ndarray, k2: np.ndarray, i: int, j: int) -> bool:
-    return k1[i] < k1[j] or (k1[i] == k1[j] and k2[i] < k2[j])
+def _before(a1, a2, b1, b2) -> bool:
+    """Does key (a1, a2) come strictly before (b1, b2)? (Non-short-circuit: no branches.)"""
+    return (a1 < b1) | ((a1 == b1) & (a2 < b2))
 
 
 @nb.njit(cache=True, inline="always")
-def _swap(k1: np.ndarray, k2: np.ndarray, items: np.ndarray, i: int, j: int) -> None:
-    k1[i], k1[j] = k1[j], k1[i]
-    k2[i], k2[j] = k2[j], k2[i]
-    items[i], items[j] = items[j], items[i]
-
-
-@nb.njit(cache=True)
 def heap_push(k1: np.ndarray, k2: np.ndarray, items: np.ndarray, size: int,
               key1: float, key2: float, item: int) -> int:
-    """Insert an item (capacity must allow it); returns the new size."""
-    i = size
-    k1[i], k2[i], items[i] = key1, key2, item
-    while i > 0:
-        parent = (i - 1) >> 1
-        if _less(k1, k2, i, parent):
-            _swap(k1, k2, items, i, parent)
+    """Insert an item (capacity must allow it); returns the new size. Keys may be uint64."""
+    i = np.uint64(size)
+    while i > _0:
+        parent = (i - _1) >> _1
+        if _before(key1, key2, k1[parent], k2[parent]):
+            k1[i], k2[i], items[i] = k1[parent], k2[parent], items[parent]
             i = parent
         else:
             break
+    k1[i], k2[i], items[i] = key1, key2, item
     return size + 1
 
 
-@nb.njit(cache=True)
-def heap_pop(k1: np.ndarray, k2: np.ndarray, items: np.ndarray, size: int) -> tuple[int, float, int]:
-    """Remove the smallest entry; returns (item, its primary key, new size)."""
+@nb.njit(cache=True, inline="always")
+def heap_pop(k1: np.ndarray, k2: np.ndarray, items: np.ndarray,
+             size: int) -> tuple[int, float, int]:
+    """Remove the smallest entry; returns (item, its primary key, new size).
+
+    The right child wins only when it comes strictly before the left one.
+    """
     item, key = items[0], k1[0]
     size -= 1
-    k1[0], k2[0], items[0] = k1[size], k2[size], items[size]
-    i = 0
-    while True:
-        left = 2 * i + 1
-        if left >= size:
-            break
-        child = left
-        if left + 1 < size and _less(k1, k2, left + 1, left):
-            child = left + 1
-        if _less(k1, k2, child, i):
-            _swap(k1, k2, items, i, child)
+    n = np.uint64(size)
+    a1, a2, moving = k1[n], k2[n], items[n]  # the last entry, to sift down from the root
+    i = _0
+    child = _1
+    while child < n:
+        right = child + _1
+        if right < n and _before(k1[right], k2[right], k1[child], k2[child]):
+            child = right
+        if _before(k1[child], k2[child], a1, a2):
+            k1[i], k2[i], items[i] = k1[child], k2[child], items[child]
             i = child
+            child = _2 * i + _1
         else:
             break
+    k1[i], k2[i], items[i] = a1, a2, moving
     return item, key, size

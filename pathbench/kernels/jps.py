@@ -23,7 +23,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import heap_grow, heap_new, heap_pop, heap_push
+from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
 from pathbench.kernels.octile import DX, DY, free, octile, trace_back
 
 
@@ -108,30 +108,42 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     """A* over jump points from cell (sx, sy) to (gx, gy); ties on f go to the larger g.
 
     Returns (every cell of the path, k x 2; empty if there is none) and the number of
-    jump points expanded.
+    jump points expanded. Allocates its arrays; planners reuse theirs with
+    ``jps_workspace_search``, which this calls.
     """
+    n = occ.size
+    return jps_workspace_search(occ, sx, sy, gx, gy, np.empty(n), np.empty(n, np.int64),
+                                np.zeros(n, np.int64), 1)
+
+
+@nb.njit(cache=True)
+def jps_workspace_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int, g: np.ndarray,
+                         parent: np.ndarray, mark: np.ndarray,
+                         stamp: int) -> tuple[np.ndarray, int]:
+    """``jps_search`` in caller-owned arrays of at least ``occ.size`` entries, indexed
+    y * w + x; ``mark`` and ``stamp`` work as in ``astar.astar_workspace_search``."""
     h, w = occ.shape
-    n = h * w
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, np.int64)
-    closed = np.zeros(n, np.bool_)
-    k1, k2, items = heap_new(1024)
+    closed = stamp + 1
+    k1, k2, items = heap_new_bits(1024)
     start, goal = sy * w + sx, gy * w + gx
     g[start] = 0.0
     parent[start] = start
-    size = heap_push(k1, k2, items, 0, octile(sx, sy, gx, gy), 0.0, start)
+    mark[start] = stamp
+    size = heap_push(k1, k2, items, 0, bits_key(octile(sx, sy, gx, gy)), ~bits_key(0.0), start)
     expansions = 0
     while size > 0:
         node, _, size = heap_pop(k1, k2, items, size)
-        if closed[node]:
+        if mark[node] == closed:
             continue
-        closed[node] = True
+        mark[node] = closed
         expansions += 1
         if node == goal:
             return _interpolate(trace_back(parent, goal, w)), expansions
         x, y = node % w, node // w
         px = _sign(x - parent[node] % w)
         py = _sign(y - parent[node] // w)
+        if size + 8 > k1.shape[0]:  # room for this node's pushes
+            k1, k2, items = heap_grow(k1, k2, items)
         for d in range(8):
             ex, ey = DX[d], DY[d]
             if not _successor(occ, x, y, px, py, ex, ey):
@@ -140,14 +152,14 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
                 jp = _jump_diagonal(occ, x, y, ex, ey, gx, gy)
             else:
                 jp = _jump_straight(occ, x, y, ex, ey, gx, gy)
-            if jp < 0 or closed[jp]:
+            if jp < 0 or mark[jp] == closed:
                 continue
             jx, jy = jp % w, jp // w
             cand = g[node] + octile(x, y, jx, jy)
-            if cand < g[jp]:
+            if mark[jp] != stamp or cand < g[jp]:
                 g[jp] = cand
                 parent[jp] = node
-                if size == k1.shape[0]:
-                    k1, k2, items = heap_grow(k1, k2, items)
-                size = heap_push(k1, k2, items, size, cand + octile(jx, jy, gx, gy), -cand, jp)
+                mark[jp] = stamp
+                size = heap_push(k1, k2, items, size, bits_key(cand + octile(jx, jy, gx, gy)),
+                                 ~bits_key(cand), jp)
     return np.empty((0, 2), np.int64), expansions

@@ -53,3 +53,14 @@ def trace_back(parent: np.ndarray, goal: int, width: int) -> np.ndarray:
         cells[i, 1] = node // width
         node = parent[node]
     return cells
+
+
+@nb.njit(cache=True)
+def padded(occ: np.ndarray) -> np.ndarray:
+    """``occ`` inside a border of blocked cells one cell wide: shape (h + 2, w + 2), cell
+    (x, y) at [y + 1, x + 1]. Every neighbour of a map cell is then inside the array, so
+    a search on it needs no bounds tests (the border is blocked, as outside the map is)."""
+    h, w = occ.shape
+    out = np.ones((h + 2, w + 2), np.bool_)
+    out[1:h + 1, 1:w + 1] = occ
+    return out

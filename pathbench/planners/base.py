@@ -15,8 +15,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from pathbench.grid import Grid
+from pathbench.kernels.polyline import polyline_length, tidy_polyline
 from pathbench.planners.params import Param, resolve_params
-from pathbench.validation import validate_path
+from pathbench.validation import validate_and_measure
 
 EMPTY_PATH = np.zeros((0, 2))
 
@@ -47,21 +48,17 @@ class PlanResult:
 
 
 def path_length(path: np.ndarray) -> float:
-    """Euclidean length of a polyline."""
+    """Euclidean length of a polyline (summed as ``np.sum`` would, compiled)."""
     if len(path) < 2:
         return 0.0
-    return float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+    return polyline_length(np.ascontiguousarray(path, dtype=float))
 
 
 def tidy_path(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
     """Put the exact start and goal at the ends and drop repeated consecutive points."""
-    p = np.vstack([start, np.asarray(points, dtype=float).reshape(-1, 2), goal])
-    keep = np.ones(len(p), dtype=bool)
-    keep[1:] = np.any(np.abs(np.diff(p, axis=0)) > 1e-12, axis=1)
-    out = p[keep]
-    if len(out) == 1:  # start == goal
-        out = np.vstack([out, out])
-    return out
+    p = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
+    s, g = np.asarray(start, dtype=float).reshape(2), np.asarray(goal, dtype=float).reshape(2)
+    return tidy_polyline(p, 0.0, s[0], s[1], g[0], g[1])
 
 
 class Planner(ABC):
@@ -92,11 +89,16 @@ class Planner(ABC):
         """Plan from ``start`` to ``goal`` (world coordinates) on ``grid``.
 
         ``rng`` is a numpy Generator or a seed; stochastic planners draw every random
-        number from it, so the same seed gives the same result in any process.
+        number from it, so the same seed gives the same result in any process. A planner
+        that is not ``stochastic``, called without ``rng``, gets None: seeding a Generator
+        from OS entropy costs about as much as a small search.
         """
         s = grid.check_point(start, "start")
         g = grid.check_point(goal, "goal")
-        generator = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        if isinstance(rng, np.random.Generator) or (rng is None and not self.stochastic):
+            generator = rng
+        else:
+            generator = np.random.default_rng(rng)
         result = self._plan(grid, s, g, generator)
         result.info.setdefault("movement", self.movement)
         if not result.success:
@@ -105,19 +107,19 @@ class Planner(ABC):
                 result.status = "no_path"
             return result
         result.path = np.asarray(result.path, dtype=float)
-        check = validate_path(grid, result.path, s, g)
+        check, length = validate_and_measure(grid, result.path, s, g)
         if not check:
             result.info["invalid"] = check.reason
             result.info["invalid_path"] = result.path
             result.success, result.status = False, "invalid"
             result.path, result.length = EMPTY_PATH.copy(), float("inf")
             return result
-        result.length = path_length(result.path)
+        result.length = length
         return result
 
     @abstractmethod
     def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
-              rng: np.random.Generator) -> PlanResult:
+              rng: np.random.Generator | None) -> PlanResult:
         """Solve one query; ``start`` and ``goal`` are already checked to be free."""
 
     def warmup(self) -> None:

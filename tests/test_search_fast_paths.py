@@ -1,0 +1,140 @@
+"""The fast paths of the grid searches give the results of the plain ones they replaced:
+the hole-sift heap (float and integer keys) pops like the swapping heap, the reused
+workspace searches like fresh arrays, and the compiled polyline helpers equal the numpy
+expressions bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import pathbench as pb
+from pathbench.kernels.astar import astar_search, astar_workspace_search
+from pathbench.kernels.heap import bits_key, heap_new, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.jps import jps_search, jps_workspace_search
+from pathbench.kernels.polyline import polyline_length, tidy_polyline
+from pathbench.planners.base import tidy_path
+from pathbench.planners.grid_search import SearchWorkspace
+
+
+def swap_heap_order(ops: list[tuple[float, float, int] | None]) -> list[int]:
+    """Pop order of the textbook swapping binary heap (the heap's first implementation)."""
+    heap: list[tuple[float, float, int]] = []
+    out = []
+
+    def less(a, b):
+        return a[0] < b[0] or (a[0] == b[0] and a[1] < b[1])
+
+    for op in ops:
+        if op is not None:
+            heap.append(op)
+            i = len(heap) - 1
+            while i > 0 and less(heap[i], heap[(i - 1) // 2]):
+                heap[i], heap[(i - 1) // 2] = heap[(i - 1) // 2], heap[i]
+                i = (i - 1) // 2
+        elif heap:
+            out.append(heap[0][2])
+            heap[0] = heap[-1]
+            heap.pop()
+            i = 0
+            while 2 * i + 1 < len(heap):
+                c = 2 * i + 1
+                if c + 1 < len(heap) and less(heap[c + 1], heap[c]):
+                    c += 1
+                if not less(heap[c], heap[i]):
+                    break
+                heap[i], heap[c] = heap[c], heap[i]
+                i = c
+    return out
+
+
+def run_heap(ops: list[tuple[float, float, int] | None], bits: bool) -> list[int]:
+    k1, k2, items = heap_new_bits(len(ops) + 1) if bits else heap_new(len(ops) + 1)
+    size, out = 0, []
+    for op in ops:
+        if op is not None:
+            a, b, item = op
+            if bits:  # (f, -g) as integers: f's bits, and g's bits inverted
+                a, b = np.uint64(bits_key(a)), ~np.uint64(bits_key(-b))
+            size = heap_push(k1, k2, items, size, a, b, item)
+        elif size:
+            item, _, size = heap_pop(k1, k2, items, size)
+            out.append(int(item))
+    return out
+
+
+small_keys = st.sampled_from([0.0, 1.0, 1.5, 2.0, 2.5, 3.0])  # many exact ties
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.one_of(st.none(), st.tuples(small_keys, small_keys)), max_size=80))
+def test_heap_pops_in_the_swapping_heaps_order(raw) -> None:
+    ops = [None if op is None else (op[0], -op[1], i) for i, op in enumerate(raw)]
+    expected = swap_heap_order(ops)
+    assert run_heap(ops, bits=False) == expected
+    assert run_heap(ops, bits=True) == expected
+
+
+@given(st.floats(0.0, 1e300), st.floats(0.0, 1e300))
+def test_bits_key_orders_like_nonnegative_floats(a: float, b: float) -> None:
+    assert (np.uint64(bits_key(a)) < np.uint64(bits_key(b))) == (a < b)
+    assert (bits_key(a) == bits_key(b)) == (a == b)
+
+
+grids = arrays(np.bool_, st.tuples(st.integers(1, 12), st.integers(1, 12)),
+               elements=st.sampled_from([False, False, True]))  # a third blocked
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
+    """Many queries on few grids through one workspace per grid, in any order."""
+    occs = [data.draw(grids) for _ in range(2)]
+    spaces = [SearchWorkspace(pb.Grid(o)) for o in occs]
+    for _ in range(12):
+        k = data.draw(st.integers(0, 1))
+        occ, ws = occs[k], spaces[k]
+        free = np.argwhere(~occ)
+        if len(free) == 0:
+            continue
+        (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
+        weight = data.draw(st.sampled_from([0.0, 1.0, 2.5]))
+        got = astar_workspace_search(ws.padded, sx, sy, gx, gy, weight, ws.g, ws.parent,
+                                     ws.mark, ws.stamp())
+        want = astar_search(occ, sx, sy, gx, gy, weight)
+        assert np.array_equal(got[0], want[0]) and got[1] == want[1]
+        got = jps_workspace_search(occ, sx, sy, gx, gy, ws.g, ws.parent, ws.mark, ws.stamp())
+        want = jps_search(occ, sx, sy, gx, gy)
+        assert np.array_equal(got[0], want[0]) and got[1] == want[1]
+
+
+def numpy_tidy(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """tidy_path as it was written with numpy."""
+    p = np.vstack([start, np.asarray(points, dtype=float).reshape(-1, 2), goal])
+    keep = np.ones(len(p), dtype=bool)
+    keep[1:] = np.any(np.abs(np.diff(p, axis=0)) > 1e-12, axis=1)
+    out = p[keep]
+    return np.vstack([out, out]) if len(out) == 1 else out
+
+
+coords = st.sampled_from([0.0, 0.5, 1.0, 1.0 + 5e-13, 1.0 + 2e-12, 2.5, 7.25])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(coords, coords), max_size=40), st.tuples(coords, coords),
+       st.tuples(coords, coords))
+def test_tidy_polyline_is_the_numpy_tidy(points, start, goal) -> None:
+    p = np.array(points, dtype=float).reshape(-1, 2)
+    want = numpy_tidy(p, np.array(start), np.array(goal))
+    assert np.array_equal(tidy_polyline(p, 0.0, *start, *goal), want)
+    assert np.array_equal(tidy_path(p, start, goal), want)
+
+
+@settings(max_examples=200, deadline=None)
+@given(arrays(np.float64, st.tuples(st.integers(0, 600), st.just(2)),
+              elements=st.floats(-1e3, 1e3)))
+def test_polyline_length_is_numpys_sum(path: np.ndarray) -> None:
+    want = float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) >= 2 else 0.0
+    assert polyline_length(np.ascontiguousarray(path)) == want  # bit for bit
