@@ -15,7 +15,8 @@ import pandas as pd
 
 TRIALS_FILE = "trials.parquet"
 
-STATUSES = ("ok", "no_path", "invalid", "error", "timeout", "crashed")
+# collided: on a dynamic env, the robot reached the goal but hit an obstacle on the way.
+STATUSES = ("ok", "no_path", "invalid", "error", "timeout", "crashed", "collided")
 
 # column -> pandas dtype; order is the order in the files.
 SCHEMA: dict[str, str] = {
@@ -55,6 +56,17 @@ SCHEMA: dict[str, str] = {
     "host": "string",
     "cpu": "string",
     "started_at": "string",           # ISO 8601, UTC
+    # dynamic envs (pathbench/dynamic): every planner is judged on the path it travelled
+    "travelled_length": "float64",    # length travelled (= length when it reached the goal)
+    "travel_time": "float64",         # simulated time at which the robot stopped
+    "collisions": "Int64",            # disc entries (exact, in time) + segments through walls
+    "replans": "Int64",               # re-planning calls
+    "waits": "Int64",                 # sensing periods the robot stood still
+    "evaluation_f": "float64",        # f = k f1 + (1 - k) f2 of eqs 9-11 on the travelled path
+    "evaluation_f1": "float64",       # threat cost f1 (eq 10)
+    "evaluation_f2": "float64",       # route cost f2 (eq 11)
+    "min_clearance_dynamic": "float64",  # least distance to a moving disc's edge (< 0: inside)
+    "path_t": "object",               # list of the travelled path's vertex times
 }
 
 KEY = ("config_hash", "scenario_id", "trial", "seed")

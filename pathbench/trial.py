@@ -1,7 +1,9 @@
 """One trial, as a worker runs it: build (or reuse) env and planner, plan, measure, record.
 
 ``run_trial`` never raises: an exception becomes a record with status ``error``, a trial
-past its time limit one with status ``timeout``.
+past its time limit one with status ``timeout``. On a dynamic env the planner navigates a
+world seeded by the trial's env seed (``pathbench.dynamic.navigate``) and the record
+judges the path it travelled.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ class TrialSpec:
     optimal_length: float = math.nan
     optimal_anyangle: float = math.nan
     inflight_dir: str | None = None  # where the worker notes what it is running (crash detection)
+    smooth: str = "none"  # post-process every static plan: none | bspline (pathbench.smoothing)
 
     @property
     def key(self) -> tuple[str, int, int, int]:
@@ -70,6 +73,21 @@ def _planner_for(spec: TrialSpec) -> tuple[Planner, float]:
     planner.warmup()
     _planners[key] = planner
     return planner, time.perf_counter() - t0
+
+
+_dynamic_warm: list[bool] = []
+
+
+def _warm_dynamic() -> float:
+    """Compile the dynamic world's kernels (following, judging) once per worker; returns seconds."""
+    if _dynamic_warm:
+        return 0.0
+    from pathbench.dynamic.travel import warm_kernels
+
+    t0 = time.perf_counter()
+    warm_kernels()
+    _dynamic_warm.append(True)
+    return time.perf_counter() - t0
 
 
 @contextmanager
@@ -133,6 +151,28 @@ def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]
     }
 
 
+def _smoothing(spec: TrialSpec) -> bool:
+    if spec.smooth not in ("none", "bspline"):
+        raise ValueError(f"smooth = {spec.smooth!r} is not allowed; expected 'none' or 'bspline'")
+    return spec.smooth == "bspline"
+
+
+def _smooth(grid: Any, res: PlanResult) -> PlanResult:
+    """A plan with its path B-spline smoothed (section 3.5); the result's info says whether."""
+    from pathbench.planners.base import path_length
+    from pathbench.smoothing import smooth_path
+
+    if not res.success:
+        return res
+    smoothed = smooth_path(grid, res.path)
+    res.info["smoothed"] = smoothed.smoothed
+    if smoothed.smoothed:
+        res.path, res.length = smoothed.path, path_length(smoothed.path)
+    else:
+        res.info["smooth_reason"] = smoothed.reason
+    return res
+
+
 def _outcome(record: dict[str, Any], spec: TrialSpec, grid: Any, res: PlanResult) -> None:
     from pathbench.metrics import compute_metrics
 
@@ -158,6 +198,50 @@ def _json_default(value: Any) -> Any:
     return str(value)
 
 
+def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: Any,
+                    travel: Any) -> None:
+    """Judge a dynamic trial on the path actually travelled (``pathbench.dynamic.judge``).
+
+    ok: reached the goal without a collision; collided: reached it, but hit something on the
+    way; no_path: never reached it; invalid: the travel is not a possible motion of the robot.
+    ``length`` is the travelled length whenever the robot reached the goal on a valid travel.
+    """
+    from pathbench.dynamic import judge
+    from pathbench.metrics import compute_metrics
+
+    j = judge(world, travel, query.start, query.goal)
+    if not travel.reached:
+        status, error = "no_path", "the robot did not reach the goal"
+    elif not j.valid:
+        status, error = "invalid", j.reason
+    elif j.collisions:
+        status = "collided"
+        error = (f"{j.dynamic_collisions} collision(s) with moving obstacles, "
+                 f"{j.static_collisions} with blocked cells")
+    else:
+        status, error = "ok", ""
+    arrived = travel.reached and j.valid
+    info = dict(travel.info, static_collisions=j.static_collisions,
+                dynamic_collisions=j.dynamic_collisions)
+    record.update(status=status, error=error, success=status == "ok",
+                  length=j.length if arrived else math.inf, travelled_length=j.length,
+                  travel_time=j.travel_time, collisions=j.collisions, replans=int(travel.replans),
+                  waits=int(travel.waits), evaluation_f=j.f, evaluation_f1=j.f1,
+                  evaluation_f2=j.f2, min_clearance_dynamic=j.min_clearance_dynamic,
+                  expansions=int(travel.expansions), iterations=int(travel.iterations),
+                  info=json.dumps(info, default=_json_default, sort_keys=True))
+    if travel.convergence is not None:
+        record["convergence"] = [float(v) for v in np.asarray(travel.convergence)]
+    if arrived:
+        record.update(compute_metrics(query.grid, travel.points))
+        record["suboptimality"] = j.length / spec.optimal_length - 1.0
+        record["suboptimality_anyangle"] = j.length / spec.optimal_anyangle - 1.0
+    if spec.save_paths:
+        record["path_x"] = travel.points[:, 0].tolist()
+        record["path_y"] = travel.points[:, 1].tolist()
+        record["path_t"] = travel.times.tolist()
+
+
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
     """Run one trial and return its record (never raises)."""
     record = base_record(spec, "error")
@@ -166,14 +250,33 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
         query = env.queries[spec.query_index]
         record.update(env_kind=env.kind, map_id=query.grid.id, bucket=query.bucket)
         rng = np.random.default_rng(spec.seed)
+        world = None
+        if env.kind == "dynamic":
+            from pathbench.dynamic import build_world
+
+            world = build_world(env.name, query.dynamic, query.grid, query.start, query.goal,
+                                spec.env_seed)
         with _inflight(spec) as restart_clock:
             with _time_limit(spec.timeout_s):  # warm-up has a limit of its own
                 planner, record["compile_s"] = _planner_for(spec)
+                if world is not None:
+                    record["compile_s"] += _warm_dynamic()
             restart_clock()
             with _time_limit(spec.timeout_s):
                 t0 = time.perf_counter()
-                res = planner.plan(query.grid, query.start, query.goal, rng=rng)
+                if world is not None:  # planning, sensing and re-planning: the total compute time
+                    from pathbench.dynamic import navigate
+
+                    res = navigate(planner, world, query.start, query.goal, rng,
+                                   smooth=_smoothing(spec))
+                else:
+                    res = planner.plan(query.grid, query.start, query.goal, rng=rng)
+                    if _smoothing(spec):
+                        res = _smooth(query.grid, res)
                 record["time_s"] = time.perf_counter() - t0
+        if world is not None:
+            _travel_outcome(record, spec, world, query, res)
+            return record
         _outcome(record, spec, query.grid, res)
     except TrialTimeout as exc:
         record.update(status="timeout", error=str(exc))
