@@ -10,13 +10,14 @@ defaults:
   - override hydra/launcher: joblib
 
 seed: 0  # base seed; every trial's random streams derive from it (pathbench/seeding.py)
+smooth: none  # post-process every static plan: none | bspline (section 3.5, pathbench/smoothing.py)
 
 hydra:
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${hydra.job.num}_${planner.name}_${env.name}
+    subdir: ${hydra.job.num}_${oc.select:planner.label,${planner.name}}_${env.name}
   callbacks:
     summary:
       _target_: pathbench.hydra_callbacks.SweepSummary

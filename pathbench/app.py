@@ -48,7 +48,7 @@ def _progress(total: int, label: str, enabled: bool) -> Any:
 
 
 def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Path | None:
-    """Run one job into ``out_dir``; returns its trials.parquet, or None if the planner does not apply."""
+    """Run one job into ``out_dir``; returns its trials.parquet (None: planner does not apply)."""
     env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
     params = OmegaConf.to_container(cfg.planner.params, resolve=True) or {}
     cls = planner_class(str(cfg.planner.name))
@@ -60,7 +60,9 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
     run = cfg.runner
     specs = expand_trials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
                           timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
-                          compute_anyangle=bool(run.anyangle_reference))
+                          compute_anyangle=bool(run.anyangle_reference),
+                          smooth=str(cfg.get("smooth", "none")),
+                          label=str(cfg.planner.get("label") or cls.name))
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "resolved_config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     store = TrialStore(out_dir)
@@ -70,7 +72,7 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
     except FileNotFoundError:
         done = set()
     todo = [s for s in specs if s.key not in done]
-    label = f"{cls.name}@{env_cfg['name']}"
+    label = f"{cfg.planner.get('label') or cls.name}@{env_cfg['name']}"
     n_jobs = inner_jobs(run.n_jobs, _concurrent_jobs())
     with _progress(len(todo), label, bool(run.progress)) as bar:
         run_trials(todo, n_jobs=n_jobs, backend=str(run.backend), scheduler=run.scheduler,

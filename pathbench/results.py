@@ -20,7 +20,8 @@ STATUSES = ("ok", "no_path", "invalid", "error", "timeout", "crashed", "collided
 
 # column -> pandas dtype; order is the order in the files.
 SCHEMA: dict[str, str] = {
-    "planner": "string",
+    "planner": "string",              # the config's label (a tuned variant) or the planner's name
+    "algorithm": "string",            # the registered planner that ran
     "planner_params": "string",       # JSON of the resolved hyperparameters
     "env": "string",
     "env_kind": "string",             # static | dynamic
@@ -111,7 +112,8 @@ def load_sweep(directory: str | os.PathLike) -> pd.DataFrame:
     root = Path(directory)
     files = sorted(root.rglob(TRIALS_FILE))
     if not files:
-        raise FileNotFoundError(f"no {TRIALS_FILE} under {root}: is it a pathbench sweep or run folder?")
+        raise FileNotFoundError(f"no {TRIALS_FILE} under {root}: "
+                                f"is it a pathbench sweep or run folder?")
     frames = []
     for f in files:
         frame = pd.read_parquet(f)
@@ -145,7 +147,8 @@ class TrialStore:
 
     def frame(self) -> pd.DataFrame:
         """Old and new rows together."""
-        parts = [p for p in (self._old, records_to_frame(self._new) if self._new else None) if p is not None]
+        new = records_to_frame(self._new) if self._new else None
+        parts = [p for p in (self._old, new) if p is not None]
         return pd.concat(parts, ignore_index=True) if parts else records_to_frame([])
 
     def flush(self) -> Path | None:

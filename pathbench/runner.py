@@ -34,9 +34,14 @@ ANYANGLE_MAX_CELLS = 128 * 128
 _WATCHDOG_GRACE_S = 2.0
 
 
-def config_hash(planner: str, params: Mapping[str, Any], env_cfg: Mapping[str, Any]) -> str:
-    """Short stable hash of what defines a job's results (planner, its parameters, the env)."""
-    text = canonical_json({"planner": planner, "params": dict(params), "env": dict(env_cfg)})
+def config_hash(planner: str, params: Mapping[str, Any], env_cfg: Mapping[str, Any],
+                smooth: str = "none") -> str:
+    """Short stable hash of what defines a job's results (planner, its parameters, the env,
+    the smoothing step)."""
+    what: dict[str, Any] = {"planner": planner, "params": dict(params), "env": dict(env_cfg)}
+    if smooth != "none":
+        what["smooth"] = smooth
+    text = canonical_json(what)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
@@ -59,12 +64,19 @@ def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, f
 
 def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
-                  save_paths: bool = True, compute_anyangle: bool = True) -> list[TrialSpec]:
-    """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity."""
+                  save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
+                  label: str = "") -> list[TrialSpec]:
+    """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
+
+    ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
+    planner's registered name, so a variant meets the same random streams as the defaults.
+    """
     planner_cls(**params)  # validate the parameters before any trial starts
+    if smooth not in ("none", "bspline"):
+        raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
     env = build_environment(env_cfg)
     name = planner_cls.name
-    digest = config_hash(name, params, env_cfg)
+    digest = config_hash(label or name, params, env_cfg, smooth)
     refs = _references(env, compute_anyangle)
     params_json = json.dumps(dict(params), sort_keys=True)
     env_json = canonical_json(env_cfg)
@@ -73,7 +85,8 @@ def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg
                       seed=trial_seed(base_seed, name, env.name, q.scenario_id, t),
                       env_seed=env_seed(base_seed, env.name, q.scenario_id, t),
                       config_hash=digest, timeout_s=timeout_s, save_paths=save_paths,
-                      optimal_length=refs[i][0], optimal_anyangle=refs[i][1])
+                      optimal_length=refs[i][0], optimal_anyangle=refs[i][1], smooth=smooth,
+                      label=label)
             for i, q in enumerate(env.queries) for t in range(trials)]
 
 

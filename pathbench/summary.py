@@ -11,7 +11,7 @@ from pathbench.tables import to_markdown
 
 def summarize(trials: pd.DataFrame) -> pd.DataFrame:
     """One row per env x planner: trials, success rate, mean/std length over successes,
-    mean time, and failures by status."""
+    mean time, mean f and collisions (dynamic envs), and failures by status."""
     rows = []
     for (env, planner), g in trials.groupby(["env", "planner"], sort=True):
         ok = g[g["success"].astype(bool)]
@@ -22,9 +22,20 @@ def summarize(trials: pd.DataFrame) -> pd.DataFrame:
             "mean_length": ok["length"].mean() if len(ok) else float("nan"),
             "std_length": ok["length"].std(ddof=1) if len(ok) > 1 else float("nan"),
             "mean_time_s": g["time_s"].mean(),
+            # dynamic envs: the evaluation value f of the travelled path, and collisions
+            "mean_f": _mean_if_any(g, "evaluation_f"),
+            "collisions": _mean_if_any(g, "collisions", total=True),
             "failures": ", ".join(f"{s} {n}" for s, n in failures.items()) or "none",
         })
     return pd.DataFrame(rows)
+
+
+def _mean_if_any(g: pd.DataFrame, column: str, total: bool = False) -> float:
+    """Mean (or total) of a column over the group; NaN where the column is absent or empty."""
+    if column not in g or g[column].isna().all():
+        return float("nan")
+    values = pd.to_numeric(g[column], errors="coerce")
+    return float(values.sum() if total else values.mean())
 
 
 def write_summary(trials: pd.DataFrame, directory: str | Path) -> tuple[pd.DataFrame, str]:

@@ -49,6 +49,7 @@ class TrialSpec:
     optimal_anyangle: float = math.nan
     inflight_dir: str | None = None  # where the worker notes what it is running (crash detection)
     smooth: str = "none"  # post-process every static plan: none | bspline (pathbench.smoothing)
+    label: str = ""  # the config's name for the planner (a tuned variant); "" = the planner's name
 
     @property
     def key(self) -> tuple[str, int, int, int]:
@@ -64,7 +65,9 @@ _planners: dict[tuple[type[Planner], str], Planner] = {}
 
 
 def _planner_for(spec: TrialSpec) -> tuple[Planner, float]:
-    """This worker's planner for the spec, built and warmed (JIT) on first use; returns warm-up seconds."""
+    """This worker's planner for the spec, built and warmed (JIT) on first use.
+
+    Returns the planner and the warm-up seconds paid now (0 when it was cached)."""
     key = (spec.planner_cls, spec.params_json)
     if key in _planners:
         return _planners[key], 0.0
@@ -139,12 +142,14 @@ def _inflight(spec: TrialSpec) -> Iterator[Callable[[], None]]:
 def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]:
     """The identity and provenance columns of a trial's record."""
     return {
-        "planner": spec.planner, "planner_params": spec.params_json, "env": spec.env,
+        "planner": spec.label or spec.planner, "algorithm": spec.planner,
+        "planner_params": spec.params_json, "env": spec.env,
         "scenario_id": spec.scenario_id, "trial": spec.trial, "seed": spec.seed,
         "env_seed": spec.env_seed, "status": status, "error": error, "success": False,
         "length": math.inf, "optimal_length": spec.optimal_length,
         "optimal_anyangle": spec.optimal_anyangle, "movement": spec.planner_cls.movement,
-        "config_hash": spec.config_hash, "pathbench_version": provenance.versions().get("pathbench", ""),
+        "config_hash": spec.config_hash,
+        "pathbench_version": provenance.versions().get("pathbench", ""),
         "versions": provenance.versions_json(), "git_rev": provenance.git_rev(),
         "host": provenance.host(), "cpu": provenance.cpu(),
         "started_at": datetime.now(timezone.utc).isoformat(timespec="milliseconds"),
@@ -177,6 +182,7 @@ def _outcome(record: dict[str, Any], spec: TrialSpec, grid: Any, res: PlanResult
     from pathbench.metrics import compute_metrics
 
     record.update(status=res.status, success=bool(res.success), length=float(res.length),
+                  movement=res.info.get("movement", record["movement"]),
                   expansions=int(res.expansions), iterations=int(res.iterations),
                   info=json.dumps(res.info, default=_json_default, sort_keys=True))
     if res.convergence is not None:

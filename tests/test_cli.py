@@ -42,7 +42,8 @@ def test_every_runner_and_experiment_config_composes(group):
     overrides = {"runner": ["runner.scheduler=tcp://127.0.0.1:1"], "experiment": []}[group]
     for option in _options(group):
         with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
-            cfg = compose("config", overrides=[f"{group}={option}", *overrides], return_hydra_config=True)
+            cfg = compose("config", overrides=[f"{group}={option}", *overrides],
+                          return_hydra_config=True)
         assert cfg.runner.trials >= 1
 
 
@@ -86,7 +87,8 @@ def test_all_expands_to_every_option_and_turns_on_multirun():
 def test_small_multirun_end_to_end_then_resume(tmp_path):
     sweep = tmp_path / "sweep"
     args = ["planner=astar,dijkstra", "env=movingai,random", "runner.trials=3",
-            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}", "runner.progress=false"]
+            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}",
+            "runner.progress=false"]
     first = pathbench_cli(*args, cwd=tmp_path)
     assert first.returncode == 0, first.stderr
     trials = load_sweep(sweep)
@@ -162,3 +164,35 @@ def test_third_party_planner_and_config_dir(tmp_path):
     trials = load_sweep(out)
     assert set(trials["planner"]) == {"straight_line"} and set(trials["status"]) == {"ok"}
     assert (trials["length"] <= trials["optimal_length"] + 1e-9).all()
+
+
+def test_a_labelled_planner_config_is_its_own_row(tmp_path):
+    """A derived config (label != name, e.g. tuned parameters) runs the same algorithm under
+    its own name, with the same random streams as the defaults."""
+    conf = tmp_path / "user_conf" / "planner"
+    conf.mkdir(parents=True)
+    (conf / "sync_loose.yaml").write_text(
+        "name: sync_bidir_astar\nlabel: sync_loose\nparams: {direction_pruning: true, "
+        "min_cos: -0.5, fallback: true, retarget: true}\n")
+    sweep = tmp_path / "sweep"
+    res = pathbench_cli(f"--config-dir={tmp_path / 'user_conf'}",
+                        "planner=sync_bidir_astar,sync_loose", "env=env1", "runner.trials=1",
+                        f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    trials = load_sweep(sweep).set_index("planner")
+    assert set(trials.index) == {"sync_bidir_astar", "sync_loose"}
+    assert set(trials["algorithm"]) == {"sync_bidir_astar"}
+    assert trials.loc["sync_loose", "seed"] == trials.loc["sync_bidir_astar", "seed"]
+    assert trials.loc["sync_loose", "config_hash"] != trials.loc["sync_bidir_astar", "config_hash"]
+    jobs = sorted(p.name for p in sweep.iterdir() if (p / "trials.parquet").exists())
+    assert jobs == ["0_sync_bidir_astar_env1", "1_sync_loose_env1"]
+
+
+def test_smoothing_applies_from_the_command_line(tmp_path):
+    out = tmp_path / "run"
+    res = pathbench_cli("planner=astar", "env=env1", "runner.trials=1", "smooth=bspline",
+                        f"hydra.run.dir={out}", cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    row = load_sweep(out).iloc[0]
+    assert row["status"] == "ok" and '"smoothed": true' in row["info"]
+    assert row["length"] < row["optimal_length"]  # the B-spline cuts the grid path's corners
