@@ -58,7 +58,7 @@ def main() -> None:
         print(f"overhead  {backend:>10} n_jobs={n_jobs}: {args.trials} trials in {med:6.2f} s "
               f"(median of {args.repeats}) = {1e3 * med / args.trials:.3f} ms/trial")
 
-    heavy = expand_trials(pb.planner_class("dijkstra"), {}, BIG_ENV, trials=25, compute_anyangle=False)
+    heavy = expand_trials(pb.planner_class("dijkstra"), {}, BIG_ENV, trials=100, compute_anyangle=False)
     run_trials(heavy[:4], n_jobs=2)
     one, two = [], []
     for _ in range(args.repeats):

@@ -18,7 +18,6 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -118,25 +117,42 @@ def _time_limit(seconds: float | None) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+_MARKER_BYTES = 512
+_marker: tuple[str, int] | None = None  # (in-flight folder, open file) of this worker process
+
+
+def _marker_fd(folder: str) -> int:
+    """This process's note file in ``folder``, opened once (a write per trial, no create/unlink)."""
+    global _marker
+    if _marker is None or _marker[0] != folder:
+        if _marker is not None:
+            os.close(_marker[1])
+        fd = os.open(os.path.join(folder, str(os.getpid())), os.O_RDWR | os.O_CREAT, 0o644)
+        _marker = (folder, fd)
+    return _marker[1]
+
+
 @contextmanager
 def _inflight(spec: TrialSpec) -> Iterator[Callable[[], None]]:
     """Note in a file named after this process which trial it runs, so a crash can be pinned on it.
 
-    Yields a function that restarts the clock the runner's watchdog reads.
+    Yields a function that restarts the clock the runner's watchdog reads. The note is
+    blanked (spaces) when the trial ends.
     """
     if spec.inflight_dir is None:
         yield lambda: None
         return
-    marker = Path(spec.inflight_dir) / str(os.getpid())
+    fd = _marker_fd(spec.inflight_dir)
 
     def note() -> None:
-        marker.write_text(json.dumps({"key": list(spec.key), "started": time.time()}))
+        text = json.dumps({"key": list(spec.key), "started": time.time()}).encode()
+        os.pwrite(fd, text.ljust(_MARKER_BYTES), 0)
 
     note()
     try:
         yield note
     finally:
-        marker.unlink(missing_ok=True)
+        os.pwrite(fd, b" " * _MARKER_BYTES, 0)
 
 
 def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]:
