@@ -16,6 +16,8 @@ import math
 import numba as nb
 import numpy as np
 
+from pathbench.kernels.clearance import segment_hits_square
+
 AX, AY, BX, BY, SPEED, PHASE, T_ON, T_OFF, RADIUS, THREAT = range(10)
 N_COLUMNS = 10
 
@@ -222,26 +224,6 @@ def swept_segment(obs: np.ndarray, t0: float, t1: float) -> tuple[float, float, 
 
 
 @nb.njit(cache=True)
-def _segment_meets_square(ax: float, ay: float, bx: float, by: float, cx: int, cy: int) -> bool:
-    """True when segment a-b meets the closed unit square of cell (cx, cy) (Liang-Barsky)."""
-    t0, t1 = 0.0, 1.0
-    dx, dy = bx - ax, by - ay
-    for p, q in ((-dx, ax - cx), (dx, cx + 1 - ax), (-dy, ay - cy), (dy, cy + 1 - ay)):
-        if p == 0.0:
-            if q < 0.0:
-                return False
-        else:
-            r = q / p
-            if p < 0.0:
-                t0 = max(t0, r)
-            else:
-                t1 = min(t1, r)
-            if t0 > t1:
-                return False
-    return True
-
-
-@nb.njit(cache=True)
 def capsule_cells(height: int, width: int, ax: float, ay: float, bx: float, by: float,
                   radius: float) -> np.ndarray:
     """Mask of the cells whose closed square comes within ``radius`` of segment a-b."""
@@ -252,7 +234,7 @@ def capsule_cells(height: int, width: int, ax: float, ay: float, bx: float, by: 
     y_hi = min(height - 1, int(math.floor(max(ay, by) + radius)) + 1)
     for cy in range(y_lo, y_hi + 1):
         for cx in range(x_lo, x_hi + 1):
-            if _segment_meets_square(ax, ay, bx, by, cx, cy):
+            if segment_hits_square(ax, ay, bx, by, cx, cy):
                 out[cy, cx] = True
                 continue
             d = math.inf
