@@ -27,7 +27,9 @@ def summarize(trials: pd.DataFrame) -> pd.DataFrame:
             "collisions": _mean_if_any(g, "collisions", total=True),
             "failures": ", ".join(f"{s} {n}" for s, n in failures.items()) or "none",
         })
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    dynamic_only = [c for c in ("mean_f", "collisions") if c in table and table[c].isna().all()]
+    return table.drop(columns=dynamic_only)
 
 
 def _mean_if_any(g: pd.DataFrame, column: str, total: bool = False) -> float:
