@@ -44,7 +44,8 @@ def timed(specs, **kwargs) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--trials", type=int, default=10_000)
     args = ap.parse_args()
@@ -58,15 +59,17 @@ def main() -> None:
         print(f"overhead  {backend:>10} n_jobs={n_jobs}: {args.trials} trials in {med:6.2f} s "
               f"(median of {args.repeats}) = {1e3 * med / args.trials:.3f} ms/trial")
 
-    heavy = expand_trials(pb.planner_class("dijkstra"), {}, BIG_ENV, trials=100, compute_anyangle=False)
+    heavy = expand_trials(pb.planner_class("dijkstra"), {}, BIG_ENV, trials=100,
+                          compute_anyangle=False)
     run_trials(heavy[:4], n_jobs=2)
     one, two = [], []
     for _ in range(args.repeats):
         one.append(timed(heavy, n_jobs=1))
         two.append(timed(heavy, n_jobs=2))
     ratio = statistics.median(one) / statistics.median(two)
-    print(f"speedup   {len(heavy)} Dijkstra trials on 256x256: 1 worker {statistics.median(one):.2f} s, "
-          f"2 workers {statistics.median(two):.2f} s -> {ratio:.2f}x (cores: {os.cpu_count()})")
+    print(f"speedup   {len(heavy)} Dijkstra trials on 256x256: "
+          f"1 worker {statistics.median(one):.2f} s, 2 workers {statistics.median(two):.2f} s "
+          f"-> {ratio:.2f}x (cores: {os.cpu_count()})")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,15 @@ from pathbench.errors import (
 )
 from pathbench.grid import Grid
 from pathbench.maps import Scenario, load_map, load_scenarios, save_map
-from pathbench.planners import Param, Planner, PlanResult, list_planners, make, planner_class, register
+from pathbench.planners import (
+    Param,
+    Planner,
+    PlanResult,
+    list_planners,
+    make,
+    planner_class,
+    register,
+)
 from pathbench.validation import PathCheck, validate_path
 
 __version__ = "0.1.0"

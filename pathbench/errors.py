@@ -1,4 +1,7 @@
-"""Exceptions pathbench raises on bad input. Each message names what was wrong and what was expected."""
+"""Exceptions pathbench raises on bad input.
+
+Each message names what was wrong and what was expected.
+"""
 
 from __future__ import annotations
 

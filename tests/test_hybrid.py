@@ -128,6 +128,7 @@ def test_on_a_static_grid_a_navigator_returns_its_followed_global_path(name):
     res = pb.make(name).plan(env.grid, env.start, env.goal, rng=0)
     assert res.success and pb.validate_path(env.grid, res.path, env.start, env.goal)
     if name == "astar_replan":  # plain A*, not smoothed
-        assert res.length == pytest.approx(pb.make("astar").plan(env.grid, env.start, env.goal).length)
+        exact = pb.make("astar").plan(env.grid, env.start, env.goal).length
+        assert res.length == pytest.approx(exact)
     else:  # aco_improved's path, B-spline smoothed
         assert res.info["global_smoothed"] and res.length < res.info["global_length"]

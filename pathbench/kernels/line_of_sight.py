@@ -51,7 +51,7 @@ def point_free(occ: np.ndarray, x: float, y: float) -> bool:
 
 @nb.njit(cache=True)
 def _axis_segment_free(occ: np.ndarray, fixed: float, a: float, b: float, horizontal: bool) -> bool:
-    """Segment along one axis: ``fixed`` is y (horizontal) or x (vertical); a < b along the other."""
+    """Segment along one axis: ``fixed`` is y (horizontal) or x (vertical); a < b on the other."""
     f = math.floor(fixed)
     on_line = fixed == f
     k = int(f)

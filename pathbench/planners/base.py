@@ -78,7 +78,8 @@ class Planner(ABC):
 
     def __init__(self, **params: Any) -> None:
         owner = self.name or type(self).__name__
-        self.params: Mapping[str, Any] = MappingProxyType(resolve_params(owner, self.param_spec, params))
+        resolved = resolve_params(owner, self.param_spec, params)
+        self.params: Mapping[str, Any] = MappingProxyType(resolved)
 
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
