@@ -48,7 +48,7 @@ def test_identical_samples_are_reported_without_a_warning():
         warnings.simplefilter("error")
         paired = stats.wilcoxon_paired(x, y)
         unpaired = stats.mann_whitney(x, y)
-        ci = stats.bootstrap_diff_ci(x, y, paired=False)
+        ci = stats.diff_ci(x, y, paired=False)
     assert (paired.test, paired.p) == ("identical", 1.0)
     assert (unpaired.test, unpaired.p) == ("identical", 1.0)
     assert ci == (0.0, 0.0)
@@ -93,16 +93,16 @@ def test_a12_magnitudes():
 
 def test_bootstrap_ci_is_seeded_and_contains_the_mean():
     x = np.array(paper_values.TABLES[0].runs["aco"]["length"])
-    first, second = stats.bootstrap_mean_ci(x), stats.bootstrap_mean_ci(x)
+    first, second = stats.mean_ci(x), stats.mean_ci(x)
     assert first == second
     assert first[0] < x.mean() < first[1]
     assert first[1] - first[0] < 2 * x.std()  # a CI of the mean, not of the data
 
 
 def test_bootstrap_edge_cases():
-    assert stats.bootstrap_mean_ci([3.0, 3.0, 3.0]) == (3.0, 3.0)
-    assert all(math.isnan(v) for v in stats.bootstrap_mean_ci([1.0]))
+    assert stats.mean_ci([3.0, 3.0, 3.0]) == (3.0, 3.0)
+    assert all(math.isnan(v) for v in stats.mean_ci([1.0]))
     x, y = np.array([1.0, 2.0, 4.0, 3.0]), np.array([0.5, 1.0, 3.0, 3.5])
-    assert stats.bootstrap_diff_ci(x, y, paired=True) == stats.bootstrap_mean_ci(x - y)
-    low, high = stats.bootstrap_diff_ci(x, y, paired=False)
+    assert stats.diff_ci(x, y, paired=True) == stats.mean_ci(x - y)
+    low, high = stats.diff_ci(x, y, paired=False)
     assert low < x.mean() - y.mean() < high

@@ -87,6 +87,15 @@ def test_paper_layout_rows_and_averages(trials: pd.DataFrame):
     assert "52.914" in md.splitlines()[-2]  # Average row: mean of Table 1's runs, 52.9144
 
 
+def test_paper_layout_lists_at_most_max_rows_trials_and_averages_them_all(trials: pd.DataFrame):
+    full, capped = tb.paper_layout(trials, "env1"), tb.paper_layout(trials, "env1", max_rows=3)
+    assert list(capped.frame[("", "Number")]) == ["1", "2", "3", "Average", "Success"]
+    assert capped.frame.iloc[:3].equals(full.frame.iloc[:3])
+    assert capped.frame.iloc[3:].reset_index(drop=True).equals(
+        full.frame.iloc[10:].reset_index(drop=True))  # Average and Success: every trial
+    assert capped.note.startswith("The first 3 of 10 trials") and full.note == ""
+
+
 def test_paper_layout_of_a_dynamic_env_shows_f_and_collisions(trials: pd.DataFrame):
     f = tb.paper_layout(trials, "dyn_env1").frame
     assert ("pio_improved", "Evaluation value f") in f.columns

@@ -52,7 +52,7 @@ def summary_row(g: pd.DataFrame, extras: tuple[str, ...] = ()) -> dict[str, obje
     """The summary's statistics of one group of prepared trials (see :func:`summary`)."""
     ok = g[g["measured"]]
     length = stats.clean(metric_values(g, "length"))
-    low, high = stats.bootstrap_mean_ci(length)
+    low, high = stats.mean_ci(length)
     t_med, t_iqr = _median_iqr(stats.clean(metric_values(g, "time_s")))
     c_med, c_iqr = _median_iqr(stats.clean(metric_values(g, "cpu_time_s")))
     row: dict[str, object] = {

@@ -1,4 +1,4 @@
-"""``pathbench-report SWEEP_DIR [--out DIR] [--paper DIR] [--no-figures]``.
+"""``pathbench-report SWEEP_DIR [--out DIR] [--paper DIR] [--no-figures] [--html]``.
 
 Reads only the saved results of a sweep (or run) folder, so any old sweep can be
 reported again; the same trials give the same tables, byte for byte.
@@ -22,7 +22,8 @@ PROGRAM = "pathbench-report"
 EXAMPLES = """examples:
   pathbench-report multirun/2026-01-01/12-00-00             report into SWEEP_DIR/report
   pathbench-report outputs/2026-01-01/12-00-00 --out rep    a single run, report into rep/
-  pathbench-report SWEEP --no-figures                       tables only (fast)"""
+  pathbench-report SWEEP --no-figures                       tables only (fast)
+  pathbench-report SWEEP --html                             also SWEEP/report/index.html"""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -39,6 +40,9 @@ def parser() -> argparse.ArgumentParser:
                    help="also write the paper's reproduction (Tables 1-4, paper vs pathbench, "
                         "key figures, README.md) into DIR, e.g. reports/paper")
     p.add_argument("--no-figures", action="store_true", help="tables only")
+    p.add_argument("--html", action="store_true",
+                   help="also write the results browser OUT/index.html: sortable, filterable "
+                        "tables, the figures and a trial view, self-contained (no server)")
     p.add_argument("--merge", action="store_true",
                    help="report every sweep under SWEEP_DIR together (refused otherwise)")
     return p
@@ -56,8 +60,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROGRAM}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     out = args.out if args.out is not None else args.sweep_dir / "report"
-    readme = write_report(sweep, out, with_figures=not args.no_figures)
+    readme = write_report(sweep, out, with_figures=not args.no_figures, with_html=args.html)
     print(f"report of {len(sweep.trials)} trials -> {readme}")
+    if args.html:
+        print(f"results browser -> {out / 'index.html'}")
     if args.paper is not None:
         paper = write_paper_report(sweep, args.paper, with_figures=not args.no_figures)
         print(f"the paper's reproduction -> {paper}")

@@ -202,14 +202,17 @@ def paths_figure(trials: pd.DataFrame, view: MapView, colours: Mapping[str, str]
     return fig
 
 
-def _padded(curves: list[np.ndarray]) -> np.ndarray:
-    """Curves of best-so-far values as rows, shorter ones extended by their last value."""
-    n = max(len(c) for c in curves)
-    out = np.full((len(curves), n), np.nan)
-    for i, c in enumerate(curves):
-        c = np.where(np.isfinite(c), c, np.nan)
-        out[i, : len(c)] = c
-        out[i, len(c):] = c[-1] if len(c) else np.nan
+def padded_curves(curves: list[np.ndarray]) -> np.ndarray:
+    """Curves of best-so-far values as rows, shorter ones extended by their last value
+    (non-finite values NaN; an empty curve a row of NaN); one pass over all values at once."""
+    lengths = np.fromiter((len(c) for c in curves), dtype=np.int64, count=len(curves))
+    flat = np.concatenate([np.asarray(c, float) for c in curves]) if lengths.sum() else np.empty(0)
+    flat = np.where(np.isfinite(flat), flat, np.nan)
+    inside = np.arange(int(lengths.max(initial=0)))[None, :] < lengths[:, None]
+    last = np.full(len(curves), np.nan)
+    last[lengths > 0] = flat[np.cumsum(lengths)[lengths > 0] - 1]
+    out = np.repeat(last[:, None], inside.shape[1], axis=1)
+    out[inside] = flat  # row-major: each row's values in order, as concatenated
     return out
 
 
@@ -230,8 +233,7 @@ def convergence_figure(trials: pd.DataFrame, colours: Mapping[str, str],
     shown = []
     for planner, g in with_curve.groupby("planner", sort=True):
         scale = g["optimal_length"].to_numpy(float) if relative else np.ones(len(g))
-        curves = _padded([np.asarray(c, float) / s
-                          for c, s in zip(g["convergence"], scale, strict=True)])
+        curves = padded_curves(list(g["convergence"])) / scale[:, None]
         it = np.arange(1, curves.shape[1] + 1)
         with np.errstate(all="ignore"):
             median = np.nanmedian(curves, axis=0)

@@ -16,10 +16,12 @@ from matplotlib.figure import Figure
 from pathbench.analysis.render import Table, markdown_block, slug, write_table
 from pathbench.analysis.summary import summary
 from pathbench.analysis.sweep import Sweep, obstacle_tracks
-from pathbench.report import figures, paper_values
+from pathbench.report import figures, html, paper_values
 from pathbench.report import tables as tb
 
 # ----------------------------------------------------------------- what a report holds
+
+TRIAL_ROWS = 1000  # the per-trial tables list at most this many trials (their averages: all)
 
 
 def report_tables(trials: pd.DataFrame) -> list[Table]:
@@ -32,7 +34,7 @@ def report_tables(trials: pd.DataFrame) -> list[Table]:
     if buckets is not None:
         out.append(buckets)
     out.append(pairs)
-    out += [tb.paper_layout(trials, env, name=f"trials_{slug(env)}")
+    out += [tb.paper_layout(trials, env, name=f"trials_{slug(env)}", max_rows=TRIAL_ROWS)
             for env in sorted(trials["env"].unique())]
     return out
 
@@ -139,8 +141,10 @@ def _notes(sweep: Sweep) -> str:
 STATISTICS = tb.__doc__.split("\n\n", 1)[1].strip() + "\n"
 
 
-def write_report(sweep: Sweep, out: str | Path, with_figures: bool = True) -> Path:
-    """The full report of a sweep into ``out``; returns its README.md."""
+def write_report(sweep: Sweep, out: str | Path, with_figures: bool = True,
+                 with_html: bool = False) -> Path:
+    """The full report of a sweep into ``out`` (``with_html``: also the results browser,
+    ``out``/index.html, :mod:`pathbench.report.html`); returns its README.md."""
     out = Path(out)
     t = sweep.trials
     tabs = report_tables(t)
@@ -154,6 +158,8 @@ def write_report(sweep: Sweep, out: str | Path, with_figures: bool = True) -> Pa
         with figures.style():
             _add(figs, out / "figures", "time_vs_size", "Planning time against map size",
                  figures.time_vs_size_figure(t, colours))
+    if with_html:
+        html.write_html(sweep, out, tabs, _provenance(sweep).replace("`", ""), figs)
     shown = {"summary", "failures", "paper_vs_pathbench", "buckets"}
     parts = ["# pathbench report\n\n", _provenance(sweep), "\n\n"]
     parts += [markdown_block(x) + "\n" for x in tabs if x.name in shown]

@@ -37,6 +37,7 @@ from pathbench.report import paper_values
 from pathbench.results import STATUSES
 
 ALPHA = 0.05
+KEY = ("scenario_id", "trial", "env_seed")  # one trial of the paper's layout
 PAIRED_TRIAL = "paired (scenario, trial)"
 PAIRED_SCENARIO = "paired (scenario)"
 UNPAIRED = "unpaired"
@@ -85,7 +86,7 @@ def pairwise(trials: pd.DataFrame) -> Table:
                     common = ua.index.intersection(ub.index).sort_values()
                     x, y = ua.loc[common].to_numpy(float), ub.loc[common].to_numpy(float)
                     test = stats.wilcoxon_paired(x, y)
-                low, high = stats.bootstrap_diff_ci(x, y, paired=design != UNPAIRED)
+                low, high = stats.diff_ci(x, y, paired=design != UNPAIRED)
                 a12 = stats.a12(x, y) if design == UNPAIRED else stats.a12_paired(x, y)
                 family.append({
                     "env": env, "metric": metric, "a": a, "b": b, "design": design,
@@ -126,8 +127,9 @@ def _verdict(row: Mapping[str, object]) -> str:
 
 def paper_layout(trials: pd.DataFrame, env: str, planners: list[str] | None = None,
                  name: str | None = None, title: str | None = None,
-                 seconds: bool = False) -> Table:
-    """The paper's layout: a row per trial, an Average row, and per planner Length and Time
+                 seconds: bool = False, max_rows: int | None = None) -> Table:
+    """The paper's layout: a row per trial (the first ``max_rows`` trials, if given, said in
+    the note), an Average row, and per planner Length and Time
     (static envs; Tables 1-2) or Length and Evaluation value f (dynamic envs; Tables 3-4: the
     local planner's own objective, eq 9, as the paper evaluates its local paths).
 
@@ -145,39 +147,39 @@ def paper_layout(trials: pd.DataFrame, env: str, planners: list[str] | None = No
         metrics.append("collisions")
     labels = {"length": "Length", "cpu_time_s": "CPU time/s" if seconds else "CPU time/ms",
               "local_f": "Evaluation value f", "collisions": "Collisions"}
-    keys = sorted({(int(s), int(t), int(e)) for s, t, e in
-                   zip(ge["scenario_id"], ge["trial"], ge["env_seed"], strict=True)})
-    several = len({k[0] for k in keys}) > 1
-    number, seen = [], {}  # the run's number within its scenario, as the paper counts runs
-    for k in keys:
-        seen[k[0]] = seen.get(k[0], 0) + 1
-        number.append(str(seen[k[0]]))
+    ids = ge[list(KEY)].astype(int)
+    every = pd.MultiIndex.from_frame(ids.drop_duplicates()).sort_values()
+    keys = every[:max_rows]
+    scenario = pd.Series(keys.get_level_values(0))
+    several = every.get_level_values(0).nunique() > 1
+    # the run's number within its scenario, as the paper counts runs
+    number = (scenario.groupby(scenario).cumcount() + 1).astype(str).tolist()
     frame = pd.DataFrame({("", "Number"): number}, dtype=object)
     if several:
-        frame.insert(0, ("", "Scenario"), [str(k[0]) for k in keys])
+        frame.insert(0, ("", "Scenario"), scenario.astype(str).tolist())
     averages: dict[tuple[str, str], object] = {("", "Number"): "Average"}
     success: dict[tuple[str, str], object] = {("", "Number"): "Success"}
     any_failed = False
     for planner in planners:
         g = ge[ge["planner"] == planner]
-        by_key = {(int(r.scenario_id), int(r.trial), int(r.env_seed)): r for r in g.itertuples()}
+        rows = g[~pd.MultiIndex.from_frame(ids.loc[g.index]).duplicated(keep="last")]
+        at = keys.get_indexer(pd.MultiIndex.from_frame(ids.loc[rows.index]))
+        rows, at = rows[at >= 0], at[at >= 0]  # the trials shown
+        measured = rows["measured"].to_numpy(bool)
         for metric in metrics:
             column, scale = METRICS[metric].column, METRICS[metric].scale
             if seconds and metric == "cpu_time_s":
                 scale = 1.0
-            cells: list[object] = []
-            for key in keys:
-                r = by_key.get(key)
-                if r is None:
-                    cells.append("missing")
-                elif not r.measured:
-                    cells.append(str(r.status))
-                else:
-                    value = getattr(r, column, float("nan"))
-                    if pd.isna(value):
-                        cells.append(float("nan"))
-                    else:
-                        cells.append(int(value) if metric == "collisions" else float(value) * scale)
+            cells = np.full(len(keys), "missing", dtype=object)  # no trial of this planner
+            cells[at[~measured]] = rows["status"].astype(str).to_numpy()[~measured]
+            if column in rows:
+                v = pd.to_numeric(rows[column], errors="coerce").to_numpy(float)[measured]
+            else:
+                v = np.full(int(measured.sum()), np.nan)
+            if metric == "collisions":
+                cells[at[measured]] = [x if np.isnan(x) else int(x) for x in v.tolist()]
+            else:
+                cells[at[measured]] = (v * scale).tolist()
             frame[(planner, labels[metric])] = pd.Series(cells, dtype=object)
             average = mean_or_nan(stats.clean(metric_values(g, metric)))
             if seconds and metric == "cpu_time_s":
@@ -185,14 +187,17 @@ def paper_layout(trials: pd.DataFrame, env: str, planners: list[str] | None = No
             averages[(planner, labels[metric])] = average
             n_ok = int(g["success"].sum())
             success[(planner, labels[metric])] = f"{100.0 * n_ok / len(g):.0f}%" if len(g) else ""
-            any_failed |= n_ok < len(keys)
+            any_failed |= n_ok < len(every)
     tail = [averages, success] if any_failed else [averages]
     frame = pd.concat([frame, pd.DataFrame(tail, dtype=object)], ignore_index=True)
     frame = frame.fillna("")
     frame.columns = pd.MultiIndex.from_tuples(frame.columns)
+    note = (f"The first {len(keys)} of {len(every)} trials (by scenario, trial, env seed); "
+            f"Average and Success over all of them. Every trial: the jobs' trials.parquet."
+            if len(keys) < len(every) else "")
     return Table(name or f"trials_{env}", title or f"Trials on {env} (the paper's layout)",
                  frame, {"Length": ".3f", "CPU time/ms": ".3f", "CPU time/s": ".4f",
-                         "Evaluation value f": ".3f", "Collisions": ".2f"})
+                         "Evaluation value f": ".3f", "Collisions": ".2f"}, note)
 
 
 def _change_ci(ge: pd.DataFrame, baseline: str, proposed: str, metric: str) -> tuple[float, float]:
@@ -201,9 +206,9 @@ def _change_ci(ge: pd.DataFrame, baseline: str, proposed: str, metric: str) -> t
     ub = _units(ge[ge["planner"] == baseline], metric, design)
     up = _units(ge[ge["planner"] == proposed], metric, design)
     if design == UNPAIRED:
-        return stats.bootstrap_change_ci(ub.to_numpy(float), up.to_numpy(float), paired=False)
+        return stats.change_ci(ub.to_numpy(float), up.to_numpy(float), paired=False)
     common = ub.index.intersection(up.index).sort_values()
-    return stats.bootstrap_change_ci(ub.loc[common].to_numpy(float),
+    return stats.change_ci(ub.loc[common].to_numpy(float),
                                      up.loc[common].to_numpy(float), paired=True)
 
 
