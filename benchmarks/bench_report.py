@@ -68,6 +68,13 @@ def _timed(fn):
     return out, time.perf_counter() - t0
 
 
+def _timed_cpu(fn) -> str:
+    """Wall and CPU seconds of ``fn()`` (CPU: this process's, less swayed by other loads)."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return f"{time.perf_counter() - w0:7.2f} s wall, {time.process_time() - c0:7.2f} s CPU"
+
+
 def _sizes(directory: Path, stem: str) -> str:
     return " ".join(f"{ext} {(directory / f'{stem}.{ext}').stat().st_size / 1e6:.2f} MB"
                     for ext in ("png", "svg", "pdf"))
@@ -95,17 +102,16 @@ def bench(n: int, with_tables: bool) -> None:
                       f"{_sizes(out, name)}")
         if not with_tables:
             return
-        _, t_tables = _timed(lambda: render.report_tables(t))
-        print(f"  {'tables':12s} {t_tables:7.2f} s")
-        _, t_all = _timed(lambda: render.write_report(sweep, out / "report"))
-        print(f"  {'write_report':12s} {t_all:7.2f} s (tables and every figure, written)")
+        print(f"  {'tables':12s} {_timed_cpu(lambda: render.report_tables(t))}")
+        print(f"  {'write_report':12s} {_timed_cpu(lambda: render.write_report(sweep, out / 'r'))}"
+              f" (tables and every figure, written)")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000])
     parser.add_argument("--figures-only", action="store_true",
-                        help="skip the tables and write_report (they grow faster than N)")
+                        help="skip the tables and write_report")
     args = parser.parse_args()
     for n in args.sizes:
         bench(n, not args.figures_only)

@@ -95,8 +95,9 @@ def summary(trials: pd.DataFrame) -> Table:
     return Table("summary", "Summary per env and planner", pd.DataFrame(rows), formats,
                  note="Statistics over measured trials: successes, and on dynamic envs also "
                       "travels that reached the goal after a collision (success_% counts "
-                      "only collision-free arrivals). mean, ci95 (seeded BCa bootstrap 95% "
-                      "interval of the mean), std, median, best, worst: path length. at_best "
+                      "only collision-free arrivals). mean, ci95 (95% interval of the mean: "
+                      f"seeded BCa bootstrap, normal theory above {stats.NORMAL_ABOVE} trials), "
+                      "std, median, best, worst: path length. at_best "
                       "counts trials at the planner's own best length on their scenario; "
                       "subopt_% is the mean excess over the octile optimum, "
                       "subopt_anyangle_% over the exact any-angle optimum. Times are the "

@@ -235,9 +235,9 @@ def convergence_figure(trials: pd.DataFrame, colours: Mapping[str, str],
         scale = g["optimal_length"].to_numpy(float) if relative else np.ones(len(g))
         curves = padded_curves(list(g["convergence"])) / scale[:, None]
         it = np.arange(1, curves.shape[1] + 1)
-        with np.errstate(all="ignore"):
-            median = np.nanmedian(curves, axis=0)
-            q1, q3 = np.nanpercentile(curves, [25, 75], axis=0)
+        quartiles = np.nanpercentile if np.isnan(curves).any() else np.percentile  # same
+        with np.errstate(all="ignore"):  # values; the NaN-aware one is slower by far
+            q1, median, q3 = quartiles(curves, [25, 50, 75], axis=0)
         ax.plot(it, median, color=colours[planner], linewidth=1.8,
                 linestyle=linestyle(colours, planner), label=f"{planner} (n={len(g)})")
         ax.fill_between(it, q1, q3, color=colours[planner], alpha=0.25, linewidth=0)

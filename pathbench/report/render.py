@@ -24,8 +24,13 @@ from pathbench.report import tables as tb
 TRIAL_ROWS = 1000  # the per-trial tables list at most this many trials (their averages: all)
 
 
+UNTABLED = ("path_x", "path_y", "path_t", "convergence", "info", "started_at", "config_id",
+            "env_config", "planner_params")  # columns no table reads (not copied per group)
+
+
 def report_tables(trials: pd.DataFrame) -> list[Table]:
     """Summary, failures, paper vs pathbench (if a paper env ran), buckets, pairwise, trials."""
+    trials = trials.drop(columns=[c for c in UNTABLED if c in trials])
     pairs = tb.pairwise(trials)
     out = [summary(trials), tb.failures(trials)]
     if set(trials["env"]) & {t.env for t in paper_values.TABLES}:

@@ -17,7 +17,14 @@ How two planners are compared on an env depends on how its trials pair up:
 
 Paired units: Wilcoxon signed-rank; unpaired: Mann-Whitney U; Holm's correction over all
 pairs of planners within each (env, metric); Vargha-Delaney A12 (for paired units, over the
-pairs: P(a_i > b_i) + P(a_i = b_i) / 2); seeded bootstrap CIs.
+pairs: P(a_i > b_i) + P(a_i = b_i) / 2).
+
+95% confidence intervals of a mean, a difference of means and a relative change of means:
+the BCa bootstrap (9999 resamples from a fixed seed, so the same trials give the same
+interval) while a sample has at most 5000 values; above that, the normal-theory interval,
+estimate +- 1.96 standard errors (for a relative change the delta-method standard error),
+whose coverage of the mean is 95% to within simulation error at that size even for
+strongly skewed values (tests/test_report_ci.py checks both on data with a known mean).
 """
 
 from __future__ import annotations
@@ -108,10 +115,10 @@ def pairwise(trials: pd.DataFrame) -> Table:
     return Table("pairwise", "Pairwise comparisons (Holm-adjusted within env and metric)",
                        pd.DataFrame(rows, columns=columns), formats,
                        note="a vs b on measured trials (as in the summary). diff = mean_a - "
-                            "mean_b with a seeded "
-                            "bootstrap 95% CI; A12 = P(a > b) + P(a = b)/2, over the pairs in "
-                            "paired designs (below 0.5: a lower). Paired designs: Wilcoxon "
-                            "signed-rank on the units both planners solved; unpaired: "
+                            "mean_b with a 95% CI (seeded BCa bootstrap; normal theory above "
+                            f"{stats.NORMAL_ABOVE} units); A12 = P(a > b) + P(a = b)/2, over "
+                            "the pairs in paired designs (below 0.5: a lower). Paired designs: "
+                            "Wilcoxon signed-rank on the units both planners solved; unpaired: "
                             "Mann-Whitney U. 'identical': every pair (or value) ties.")
 
 
@@ -257,10 +264,11 @@ def paper_comparison(trials: pd.DataFrame, pairs: Table) -> Table:
     return Table("paper_vs_pathbench", "The paper's averages vs pathbench's",
                  pd.DataFrame(rows), formats,
                  note="change_% = (proposed - baseline) / baseline; negative is the paper's "
-                      "claimed improvement; ours with a seeded bootstrap 95% CI over the env's "
-                      "comparison units. verdict: reproduces = same direction, Holm-adjusted "
-                      "p < 0.05 and the paper's change inside our CI; direction only = same "
-                      "direction and significant, but the paper's change outside our CI; no = "
+                      "claimed improvement; ours with a 95% CI over the env's comparison units "
+                      f"(seeded BCa bootstrap; normal theory above {stats.NORMAL_ABOVE} units). "
+                      "verdict: reproduces = same direction, Holm-adjusted p < 0.05 and the "
+                      "paper's change inside our CI; direction only = same direction and "
+                      "significant, but the paper's change outside our CI; no = "
                       "otherwise. Times are CPU seconds of the planning call; the paper's are "
                       "MATLAB 2017b seconds, so only their direction can be compared.")
 

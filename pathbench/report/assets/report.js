@@ -127,7 +127,7 @@ function drawTrial(canvas, info, i) {
     return;
   }
   const map = decoded[scene.map] || (decoded[scene.map] = decodeMap(DATA.maps[scene.map]));
-  const scale = Math.max(1, Math.floor(640 / Math.max(map.width, map.height)));
+  const scale = Math.max(1, Math.floor(520 / Math.max(map.width, map.height)));
   canvas.width = map.width * scale;
   canvas.height = map.height * scale;
   canvas.dataset.scale = String(scale);
@@ -187,9 +187,11 @@ function build() {
     tr.classList.add("selected");
     drawTrial(canvas, info, i);
   });
+  const table = trials.querySelector(".scroll");
+  const after = table.nextSibling; // the table and the trial view side by side, in its place
+  trials.insertBefore(el("div", { class: "trial" }, table,
+    el("div", { id: "trial-view" }, el("div", {}, canvas), info)), after);
   app.append(trials);
-  app.append(el("section", { id: "trial-view" }, el("h2", { text: "Trial view" }),
-    el("div", { class: "trial" }, canvas, info)));
   if (DATA.figures.length) {
     nav.append(el("a", { href: "#section-figures", text: "Figures" }));
     const figures = el("section", { id: "section-figures" }, el("h2", { text: "Figures" }));
