@@ -2,12 +2,13 @@
 
 Builds a synthetic prepared trials table of N rows (two planners on env1, two scenarios,
 every trial with a path and a convergence curve), then times each figure function (build and
-save: PNG, SVG, PDF) and the tables, and prints seconds and bytes. The paths and curves come
+save: PNG, SVG, PDF), the tables, the whole write_report and the results browser
+(write_html), and prints seconds (wall, and CPU where a shared machine makes wall noisy) and
+bytes. The paths and curves come
 from a pool of 1000 distinct ones shared between rows, so memory stays small at 1M rows; the
 plotting cost per row is the same as with distinct ones.
 
-    python benchmarks/bench_report.py --sizes 1000 10000 100000
-    python benchmarks/bench_report.py --sizes 1000000 --figures-only
+    python benchmarks/bench_report.py --sizes 1000 10000 100000 1000000
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import pandas as pd
 from pathbench.analysis.identity import prepare
 from pathbench.analysis.sweep import MapView, Sweep
 from pathbench.maps import paper
-from pathbench.report import figures, render
+from pathbench.report import figures, html, render
 
 POOL = 1000  # distinct paths and curves, shared between rows
 
@@ -68,11 +69,12 @@ def _timed(fn):
     return out, time.perf_counter() - t0
 
 
-def _timed_cpu(fn) -> str:
-    """Wall and CPU seconds of ``fn()`` (CPU: this process's, less swayed by other loads)."""
+def _timed_cpu(fn):
+    """``fn()`` and its wall and CPU seconds as text (CPU: this process's, less swayed by the
+    other loads of a shared machine)."""
     w0, c0 = time.perf_counter(), time.process_time()
-    fn()
-    return f"{time.perf_counter() - w0:7.2f} s wall, {time.process_time() - c0:7.2f} s CPU"
+    out = fn()
+    return out, f"{time.perf_counter() - w0:7.2f} s wall, {time.process_time() - c0:7.2f} s CPU"
 
 
 def _sizes(directory: Path, stem: str) -> str:
@@ -102,9 +104,13 @@ def bench(n: int, with_tables: bool) -> None:
                       f"{_sizes(out, name)}")
         if not with_tables:
             return
-        print(f"  {'tables':12s} {_timed_cpu(lambda: render.report_tables(t))}")
-        print(f"  {'write_report':12s} {_timed_cpu(lambda: render.write_report(sweep, out / 'r'))}"
-              f" (tables and every figure, written)")
+        tabs, took = _timed_cpu(lambda: render.report_tables(t))
+        print(f"  {'tables':12s} {took}")
+        _, took = _timed_cpu(lambda: render.write_report(sweep, out / "r"))
+        print(f"  {'write_report':12s} {took} (tables and every figure, written)")
+        figs = [(p.stem, p.stem) for p in sorted((out / "r" / "figures").glob("*.png"))]
+        index, took = _timed_cpu(lambda: html.write_html(sweep, out / "r", tabs, "", figs))
+        print(f"  {'write_html':12s} {took}  index.html {index.stat().st_size / 1e6:.2f} MB")
 
 
 def main() -> None:

@@ -78,8 +78,8 @@ def _path(row: pd.Series) -> list[list[float]] | None:
     x, y = row.get("path_x"), row.get("path_y")
     if x is None or y is None or isinstance(x, float) or len(x) == 0:
         return None
-    return [np.round(np.asarray(x, float), DECIMALS).tolist(),
-            np.round(np.asarray(y, float), DECIMALS).tolist()]
+    xy = np.round(np.asarray([x, y], float), DECIMALS)
+    return xy.tolist() if np.isfinite(xy).all() else None
 
 
 def trial_data(sweep: Sweep, shown: pd.DataFrame) -> dict[str, Any]:
@@ -98,7 +98,8 @@ def trial_data(sweep: Sweep, shown: pd.DataFrame) -> dict[str, Any]:
                                   + str(view.occupancy.shape).encode()).hexdigest()[:12]
             maps.setdefault(digest, encode_map(view.occupancy))
             scenes[key] = {"map": digest, "start": view.start.tolist(),
-                           "goal": view.goal.tolist()}
+                           "goal": view.goal.tolist(),
+                           "dynamic": str(row["env_kind"]) == "dynamic"}
         scene_of.append(key if view is not None else None)
         paths.append(_path(row))
     formats = {"length": ".3f", "time_ms": ".3f"}

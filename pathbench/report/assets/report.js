@@ -126,8 +126,11 @@ function drawTrial(canvas, info, i) {
     info.append(el("p", { text: "The manifest holds no map for this trial." }));
     return;
   }
+  if (scene.dynamic) {
+    info.append(el("p", { text: "Moving obstacles are not drawn here; the report’s paths figure draws them for the median-length trial." }));
+  }
   const map = decoded[scene.map] || (decoded[scene.map] = decodeMap(DATA.maps[scene.map]));
-  const scale = Math.max(1, Math.floor(520 / Math.max(map.width, map.height)));
+  const scale = Math.max(1, Math.floor(440 / Math.max(map.width, map.height)));
   canvas.width = map.width * scale;
   canvas.height = map.height * scale;
   canvas.dataset.scale = String(scale);
