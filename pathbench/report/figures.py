@@ -223,7 +223,8 @@ def convergence_figure(trials: pd.DataFrame, colours: Mapping[str, str],
 
     With several scenarios each curve is divided by its scenario's octile optimum.
     """
-    with_curve = trials[trials["convergence"].map(lambda c: c is not None and len(c) > 0)]
+    t = trials[["planner", "scenario_id", "optimal_length", "env_kind", "convergence"]]
+    with_curve = t[t["convergence"].map(lambda c: c is not None and len(c) > 0)]
     if with_curve.empty:
         return None
     relative = (with_curve["scenario_id"].nunique() > 1
