@@ -12,11 +12,14 @@ import numpy as np
 import pandas as pd
 import pytest
 from headless import CHROMIUM, Browser
+from omegaconf import OmegaConf
 from test_report_e2e import _job, _tiny
 
 from pathbench.analysis.sweep import load
 from pathbench.report import cli, html
 
+CONF = Path(__file__).resolve().parent.parent / "conf" / "env"
+STATIC = 12  # trials on the static env "tiny"; 2 more on dyn_env1
 needs_chromium = pytest.mark.skipif(
     CHROMIUM is None, reason="chromium is not installed: apt-get install chromium "
                              "(.ci/run installs it)")
@@ -27,6 +30,8 @@ def sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("sweep")
     _job(root, "0_astar_tiny", "astar", _tiny(16), trials=3)
     _job(root, "1_theta_star_tiny", "theta_star", _tiny(16), trials=3)
+    dynamic = OmegaConf.to_container(OmegaConf.load(CONF / "dyn_env1.yaml"))
+    _job(root, "2_astar_dyn_env1", "astar", dynamic, trials=2)
     assert cli.main([str(root), "--html"]) == 0
     return root
 
@@ -50,7 +55,7 @@ def test_the_page_is_self_contained(index: Path):
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:|//)""", text)
     assert "<script src" not in text and "<link" not in text
     data = page_data(index)
-    assert len(data["trials"]["rows"]) == 12 and len(data["paths"]) == 12
+    assert len(data["trials"]["rows"]) == STATIC + 2 and len(data["paths"]) == STATIC + 2
     assert {t["name"] for t in data["tables"]} >= {"summary", "failures", "pairwise"}
     assert data["figures"] and all(f["png"] for f in data["figures"])
     assert f"at most {html.TRIALS_SHOWN} per env, planner and status" in data["bound"]
@@ -94,19 +99,25 @@ def test_the_page_loads_without_console_errors_and_filters(browser: Browser, ind
     assert browser.errors == []
     data = page_data(index)
     columns = data["trials"]["columns"]
-    assert len(rows(browser, "trials")) == 12 and len(rows(browser, "summary")) == 2
+    assert len(rows(browser, "trials")) == STATIC + 2 and len(rows(browser, "summary")) == 3
+    choose(browser, "trials", "env", "tiny")
+    assert len(rows(browser, "trials")) == STATIC
     choose(browser, "trials", "planner", "astar")
     shown = rows(browser, "trials")
     assert len(shown) == 6 and {r[columns.index("planner")] for r in shown} == {"astar"}
-    maps = sorted({r[columns.index("map_id")] for r in data["trials"]["rows"]})
+    maps = sorted({r[columns.index("map_id")] for r in shown})
     choose(browser, "trials", "map_id", maps[0])
     assert len(rows(browser, "trials")) == 3
-    assert browser.js("document.getElementById('count-trials').textContent") == "3 of 12 rows"
-    choose(browser, "trials", "planner", "(all)")
-    choose(browser, "trials", "map_id", "(all)")
+    assert browser.js("document.getElementById('count-trials').textContent") == "3 of 14 rows"
+    for column in ("env", "planner", "map_id"):
+        choose(browser, "trials", column, "(all)")
+    choose(browser, "trials", "status", "collided")
+    assert {r[columns.index("env")] for r in rows(browser, "trials")} <= {"dyn_env1"}
+    choose(browser, "trials", "status", "(all)")
     choose(browser, "summary", "planner", "theta_star")
     assert [r[1] for r in rows(browser, "summary")] == ["theta_star"]
     choose(browser, "summary", "planner", "(all)")
+    assert len(rows(browser, "trials")) == STATIC + 2
     assert browser.errors == []
 
 
@@ -122,6 +133,11 @@ def test_a_click_on_a_column_sorts_the_rows(browser: Browser, index: Path):
     assert browser.errors == []
 
 
+def click(b: Browser, i: int) -> None:
+    """Click the trials table's row of data row ``i``."""
+    b.js(f"document.querySelector('#table-trials tbody tr[data-row=\"{i}\"]').click()")
+
+
 def _pixels(b: Browser, points: list[tuple[float, float]]) -> list[list[int]]:
     """The canvas's RGB at ``points`` (canvas pixels), read back once."""
     return b.js(f"(() => {{ const c = document.getElementById('trial-canvas'); "
@@ -134,8 +150,10 @@ def _pixels(b: Browser, points: list[tuple[float, float]]) -> list[list[int]]:
 @needs_chromium
 def test_a_trial_view_draws_its_path_on_its_map(browser: Browser, index: Path):
     data = page_data(index)
-    browser.js("document.querySelector('#table-trials tbody tr').click()")
+    first = [r[0] for r in data["trials"]["rows"]].index("tiny")  # a static trial
+    click(browser, first)
     i = int(browser.js("document.getElementById('trial-canvas').dataset.trial"))
+    assert i == first
     scale = int(browser.js("document.getElementById('trial-canvas').dataset.scale"))
     scene = data["scenes"][data["scene"][i]]
     grid = data["maps"][scene["map"]]
@@ -160,6 +178,21 @@ def test_a_trial_view_draws_its_path_on_its_map(browser: Browser, index: Path):
     assert on_path == pytest.approx(rgb, abs=8) and blocked == [58, 58, 58]
     info = browser.js("document.getElementById('trial-info').textContent")
     assert f"{len(xs)} points" in info
+    assert browser.errors == []
+
+
+@needs_chromium
+def test_a_dynamic_trial_view_draws_its_moving_obstacles(browser: Browser, index: Path):
+    data = page_data(index)
+    i = [r[0] for r in data["trials"]["rows"]].index("dyn_env1")
+    obstacles = data["obstacles"][i]
+    assert len(obstacles) == 1 and len(obstacles[0]["track"][0]) == html.TRACK_POINTS
+    assert obstacles[0]["radius"] == pytest.approx(1.0)  # dyn_env1's one disc
+    click(browser, i)
+    text = browser.js("document.getElementById('trial-obstacles').textContent")
+    assert text.startswith("1 moving obstacle(s)") and f"{obstacles[0]['gap']:.2f}" in text
+    assert all(o is None for o, r in zip(data["obstacles"], data["trials"]["rows"], strict=True)
+               if r[0] == "tiny")
     assert browser.errors == []
 
 

@@ -5,7 +5,8 @@ the maps they ran on, the figures as PNG data) and the page's script and style
 (``assets/``) are inlined, and the page's Content-Security-Policy forbids loading anything
 else. Tables sort by a click on a column and filter by env, planner, map and status; a
 click on a trial draws its path on its map, in pathbench's frame (x right, y down, cell
-(c, r) covering [c, c + 1] x [r, r + 1], as the report's figures draw it).
+(c, r) covering [c, c + 1] x [r, r + 1], as the report's figures draw it), and on a dynamic
+env the moving obstacles' tracks over its travel (from the job's manifest).
 
 The page stays bounded for big sweeps: every row of the summary, failures, pairwise and
 paper tables, but at most TRIALS_SHOWN trials per (env, planner, status), a sample seeded
@@ -26,12 +27,13 @@ import numpy as np
 import pandas as pd
 
 from pathbench.analysis.render import Table, cell_text
-from pathbench.analysis.sweep import Sweep
+from pathbench.analysis.sweep import Sweep, obstacle_tracks
 from pathbench.manifest import encode_map
 from pathbench.report import figures
 
 TRIALS_SHOWN = 100  # trials (with paths) on the page per env, planner and status
 DECIMALS = 3        # path coordinates on the page
+TRACK_POINTS = 60   # points of each moving obstacle's track drawn in a dynamic trial's view
 ASSETS = Path(__file__).with_name("assets")
 FILTERED = ("env", "planner", "map_id", "status")  # the columns a table filters on
 TRIAL_COLUMNS = [("env", "env"), ("planner", "planner"), ("scenario_id", "scenario"),
@@ -82,14 +84,32 @@ def _path(row: pd.Series) -> list[list[float]] | None:
     return xy.tolist() if np.isfinite(xy).all() else None
 
 
+def _obstacles(sweep: Sweep, row: pd.Series) -> list[dict[str, Any]] | None:
+    """A dynamic trial's moving obstacles (``sweep.obstacle_tracks``): each track over the
+    robot's travel at TRACK_POINTS points, its radius, and its centre and gap at the closest
+    approach; None for a static trial or one without tracks."""
+    if str(row["env_kind"]) != "dynamic":
+        return None
+    out = []
+    for tr in obstacle_tracks(sweep, row):
+        keep = np.linspace(0, len(tr["x"]) - 1, TRACK_POINTS).round().astype(int)
+        xy = np.round(np.asarray([tr["x"], tr["y"]], float)[:, keep], DECIMALS)
+        out.append({"track": [[v if np.isfinite(v) else None for v in axis] for axis in
+                              xy.tolist()],
+                    "radius": tr["radius"], "centre": tr["centre"], "gap": tr["clearance"],
+                    "t": tr["t"]})
+    return out or None
+
+
 def trial_data(sweep: Sweep, shown: pd.DataFrame) -> dict[str, Any]:
-    """The sampled trials as a table, each with its path, and the maps they ran on (each
-    distinct grid once, as packed bits: ``manifest.encode_map``)."""
+    """The sampled trials as a table, each with its path (and on a dynamic env its moving
+    obstacles), and the maps they ran on (each distinct grid once, as packed bits:
+    ``manifest.encode_map``)."""
     t = shown.assign(time_ms=shown["time_s"] * 1000.0)
     columns = [(c, label) for c, label in TRIAL_COLUMNS if c in t]
     maps: dict[str, dict[str, Any]] = {}
     scenes: dict[str, dict[str, Any]] = {}
-    paths, scene_of = [], []
+    paths, scene_of, obstacles = [], [], []
     for _, row in t.iterrows():
         key = f"{row['env']}\t{int(row['scenario_id'])}"
         view = sweep.maps.get((row["env"], int(row["scenario_id"])))
@@ -98,10 +118,10 @@ def trial_data(sweep: Sweep, shown: pd.DataFrame) -> dict[str, Any]:
                                   + str(view.occupancy.shape).encode()).hexdigest()[:12]
             maps.setdefault(digest, encode_map(view.occupancy))
             scenes[key] = {"map": digest, "start": view.start.tolist(),
-                           "goal": view.goal.tolist(),
-                           "dynamic": str(row["env_kind"]) == "dynamic"}
+                           "goal": view.goal.tolist()}
         scene_of.append(key if view is not None else None)
         paths.append(_path(row))
+        obstacles.append(_obstacles(sweep, row))
     formats = {"length": ".3f", "time_ms": ".3f"}
     frame = t[[c for c, _ in columns]]
     rows = [[cell_text(v, formats.get(c, ".3f")) for v, (c, _) in zip(r, columns, strict=True)]
@@ -111,7 +131,8 @@ def trial_data(sweep: Sweep, shown: pd.DataFrame) -> dict[str, Any]:
     return {"table": {"name": "trials", "title": "Trials", "note": "", "columns": labels,
                       "rows": rows, "keys": keys,
                       "filters": [c for c in labels if c in FILTERED]},
-            "paths": paths, "scene": scene_of, "scenes": scenes, "maps": maps}
+            "paths": paths, "obstacles": obstacles, "scene": scene_of, "scenes": scenes,
+            "maps": maps}
 
 
 def _figures(directory: Path, figs: Iterable[tuple[str, str]]) -> list[dict[str, str]]:
@@ -153,7 +174,8 @@ def write_html(sweep: Sweep, out: str | Path, tables: list[Table], provenance: s
     trials = trial_data(sweep, shown)
     data = {"provenance": provenance, "bound": bound_text(len(shown), len(sweep.trials)),
             "tables": [table_data(t) for t in tables if not t.name.startswith("trials_")],
-            "trials": trials["table"], "paths": trials["paths"], "scene": trials["scene"],
+            "trials": trials["table"], "paths": trials["paths"],
+            "obstacles": trials["obstacles"], "scene": trials["scene"],
             "scenes": trials["scenes"], "maps": trials["maps"],
             "colours": figures.palette(sweep.trials["planner"]),
             "figures": _figures(out / "figures", figs)}

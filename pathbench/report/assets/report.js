@@ -126,9 +126,6 @@ function drawTrial(canvas, info, i) {
     info.append(el("p", { text: "The manifest holds no map for this trial." }));
     return;
   }
-  if (scene.dynamic) {
-    info.append(el("p", { text: "Moving obstacles are not drawn here; the report’s paths figure draws them for the median-length trial." }));
-  }
   const map = decoded[scene.map] || (decoded[scene.map] = decodeMap(DATA.maps[scene.map]));
   const scale = Math.max(1, Math.floor(440 / Math.max(map.width, map.height)));
   canvas.width = map.width * scale;
@@ -162,12 +159,47 @@ function drawTrial(canvas, info, i) {
     path[0].forEach((x, k) => (k ? ctx.lineTo : ctx.moveTo).call(ctx, x * scale, path[1][k] * scale));
     ctx.stroke();
   }
+  drawObstacles(ctx, scale, DATA.obstacles[i], info);
   for (const [point, colour] of [[scene.start, "#2ca02c"], [scene.goal, "#e31a1c"]]) {
     ctx.fillStyle = colour;
     ctx.beginPath();
     ctx.arc(point[0] * scale, point[1] * scale, Math.max(3, scale / 3), 0, 2 * Math.PI);
     ctx.fill();
   }
+}
+
+// A dynamic trial's moving obstacles: each track over the robot's travel (dashed), and the
+// disc at its closest approach to the robot where that came within NEAR cells.
+const NEAR = 2.0;
+function drawObstacles(ctx, scale, obstacles, info) {
+  if (!obstacles) return;
+  ctx.save();
+  ctx.strokeStyle = "#1f78b4";
+  ctx.lineWidth = 1.5;
+  ctx.setLineDash([6, 4]);
+  for (const o of obstacles) {
+    ctx.beginPath();
+    let drawing = false;
+    o.track[0].forEach((x, k) => {
+      const y = o.track[1][k];
+      if (x === null || y === null) { drawing = false; return; }
+      (drawing ? ctx.lineTo : ctx.moveTo).call(ctx, x * scale, y * scale);
+      drawing = true;
+    });
+    ctx.stroke();
+  }
+  ctx.setLineDash([]);
+  const close = obstacles.filter((o) => o.gap !== null && o.gap <= NEAR);
+  ctx.fillStyle = "rgba(166, 206, 227, 0.6)";
+  for (const o of close) {
+    ctx.beginPath();
+    ctx.arc(o.centre[0] * scale, o.centre[1] * scale, o.radius * scale, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.stroke();
+  }
+  ctx.restore();
+  const gaps = obstacles.filter((o) => o.gap !== null).map((o) => `${o.gap.toFixed(2)} at t=${o.t.toFixed(1)}`);
+  info.append(el("p", { id: "trial-obstacles", text: `${obstacles.length} moving obstacle(s), tracks dashed; closest gap ${gaps.join(", ") || "none"} (discs: within ${NEAR} cells; gap < 0: inside the disc).` }));
 }
 
 function build() {
