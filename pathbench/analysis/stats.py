@@ -118,14 +118,14 @@ def _resampled_means(data: tuple[np.ndarray, ...], paired: bool) -> list[np.ndar
     batch = max(1, BATCH_VALUES // n)
     out: list[list[np.ndarray]] = [[] for _ in data]
     for k in range(0, N_RESAMPLES, batch):
-        size = (min(batch, N_RESAMPLES - k), n)
+        b = min(batch, N_RESAMPLES - k)  # resamples in this batch
         if paired:
-            i = rng.integers(0, n, size)
+            i = rng.integers(0, n, (b, n))
             for j, d in enumerate(data):
                 out[j].append(np.mean(d[i], axis=-1))
         else:
             for j, d in enumerate(data):
-                out[j].append(np.mean(d[rng.integers(0, len(d), size[:1] + (len(d),))], axis=-1))
+                out[j].append(np.mean(d[rng.integers(0, len(d), (b, len(d)))], axis=-1))
     return [np.concatenate(m) for m in out]
 
 
