@@ -5,8 +5,10 @@ No network and no port: the browser talks only to this process."""
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
+import select
 import shutil
 import subprocess
 import tempfile
@@ -28,20 +30,22 @@ class Browser:
         self.profile = tempfile.mkdtemp(prefix="pathbench-chromium-")
         to_browser_r, self._write = os.pipe()
         self._read, from_browser_w = os.pipe()
-
-        def fds() -> None:  # in the child: the protocol's fds 3 and 4, inheritable
-            read, write = os.dup(to_browser_r), os.dup(from_browser_w)  # free of 3 and 4
-            os.dup2(read, 3)
-            os.dup2(write, 4)
-
+        # bash (dash takes one-digit fds only) sets the child's fds 3 and 4, then execs
+        # chromium: no preexec_fn, unsafe in a process with threads. The ends go above 9
+        # first, clear of 3 and 4.
+        ends = [fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, 10) for fd in (to_browser_r,
+                                                                      from_browser_w)]
+        os.close(to_browser_r)
+        os.close(from_browser_w)
         self.proc = subprocess.Popen(
-            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+            ["bash", "-c", f'exec "$0" "$@" 3<&{ends[0]} 4>&{ends[1]} {ends[0]}<&- {ends[1]}>&-',
+             CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
              "--disable-extensions", "--disable-background-networking",
              "--remote-debugging-pipe", f"--user-data-dir={self.profile}", "about:blank"],
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            preexec_fn=fds, close_fds=False)
-        os.close(to_browser_r)
-        os.close(from_browser_w)
+            pass_fds=ends)
+        for fd in ends:
+            os.close(fd)
         self._buffer = b""
         self._next_id = 0
         self.events: list[dict[str, Any]] = []
@@ -55,8 +59,9 @@ class Browser:
     def _message(self) -> dict[str, Any]:
         deadline = time.monotonic() + self.timeout_s
         while b"\0" not in self._buffer:
-            if time.monotonic() > deadline:
-                raise TimeoutError("no answer from chromium")
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([self._read], [], [], left)[0]:
+                raise TimeoutError(f"no answer from chromium in {self.timeout_s} s")
             chunk = os.read(self._read, 1 << 16)
             if not chunk:
                 raise RuntimeError("chromium closed the DevTools pipe")
