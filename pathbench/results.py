@@ -86,6 +86,7 @@ SCHEMA: dict[str, str] = {
     "local_f2": "float64",            # its length part f2 (eq 11)
     "min_clearance_dynamic": "float64",  # least distance to a moving disc's edge (< 0: inside)
     "path_t": "object",               # list of the travelled path's vertex times
+    "expansions_per_replan": "float64",  # mean grid-search expansions per re-plan (dynamic)
 }
 
 # A trial's identity for resume: the same configuration, query, trial and seed.

@@ -233,6 +233,8 @@ def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: 
         record.update(local_solves=travel.local.solves,
                       local_first_try_collisions=travel.local.first_try_collisions,
                       local_f=local_f, local_f1=local_f1, local_f2=local_f2)
+    if travel.replan_expansions:
+        record["expansions_per_replan"] = float(np.mean(travel.replan_expansions))
     if travel.convergence is not None:
         record["convergence"] = [float(v) for v in np.asarray(travel.convergence)]
     if arrived:

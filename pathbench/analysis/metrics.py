@@ -53,6 +53,8 @@ METRICS: dict[str, Metric] = {m.name: m for m in (
     Metric("cpu_time_s", "cpu_time_s", "CPU time", "ms", 1000.0, failure="time_limit"),
     Metric("expansions", "expansions", "Expansions", fmt=".1f"),
     Metric("iterations", "iterations", "Iterations", fmt=".1f"),
+    Metric("expansions_per_replan", "expansions_per_replan", "Expansions per re-plan",
+           fmt=".1f"),
     Metric("local_f", "local_f", "Local f (eq 9, the local planner's objective)", fmt=".3f"),
     Metric("travel_f", "travel_f", "Travel f (eqs 9-11 on the whole travelled path)",
            fmt=".3f"),

@@ -75,6 +75,7 @@ class Sim:
     replans: int = 0
     waits: int = 0
     expansions: int = 0
+    replan_expansions: list[int] = field(default_factory=list)  # grid expansions per re-plan
     iterations: int = 0
     convergence: np.ndarray | None = None
     notes: dict[str, Any] = field(default_factory=lambda: {"local_f": [], "fallbacks": 0,
@@ -342,7 +343,9 @@ def run(world: DynamicWorld, start: np.ndarray, goal: np.ndarray, rng: np.random
             hit = sim.first_hit(sim.rest, settings.trigger, after=settled)
             if hit >= 0:
                 sim.replans += 1
+                before = sim.expansions
                 out = resolver(sim, hit, rng)
+                sim.replan_expansions.append(sim.expansions - before)
                 if out is None:
                     sim.notes["failed_resolves"] += 1
                     look_again, settled = sim.t + RETRY_AFTER, -math.inf
@@ -361,5 +364,6 @@ def run(world: DynamicWorld, start: np.ndarray, goal: np.ndarray, rng: np.random
     info.update(sim.notes, compute_s=time.perf_counter() - clock, local_calls=sim.local.calls,
                 anneal_worse=sim.local.anneal_worse, anneal_accepted=sim.local.anneal_accepted)
     return Travel(np.array(sim.points), np.array(sim.times), reached, replans=sim.replans,
-                  waits=sim.waits, expansions=sim.expansions, iterations=sim.iterations,
+                  waits=sim.waits, expansions=sim.expansions,
+                  replan_expansions=sim.replan_expansions, iterations=sim.iterations,
                   convergence=sim.convergence, info=info, local=sim.local)

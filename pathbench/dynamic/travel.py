@@ -35,8 +35,9 @@ class Travel:
     """The time-stamped path a robot actually travelled (``points[i]`` at ``times[i]``).
 
     ``reached`` says whether it got to the goal; ``replans`` counts re-planning calls,
-    ``waits`` the sensing periods it stood still; ``local`` tallies the local planner's
-    solves (None for a planner that never re-plans).
+    ``waits`` the sensing periods it stood still, ``replan_expansions`` the grid-search
+    expansions of each re-plan (``expansions`` is their sum plus the first plan's);
+    ``local`` tallies the local planner's solves (None for a planner that never re-plans).
     """
 
     points: np.ndarray
@@ -49,6 +50,7 @@ class Travel:
     convergence: np.ndarray | None = None
     info: dict[str, Any] = field(default_factory=dict)
     local: LocalTally | None = None
+    replan_expansions: list[int] = field(default_factory=list)
 
 
 def timed(path: np.ndarray, speed: float, t0: float = 0.0) -> np.ndarray:

@@ -1,0 +1,6 @@
+# lpa_star: LPA* (Koenig, Likhachev & Furcy 2004) rooted at the goal: astar_replan's re-plans as repairs.
+# Parameters: pathbench/planners/incremental.py; docs/baselines.md.
+name: lpa_star
+params:
+  trigger: 0.5                # re-plan when the rest of the path is predicted to pass a known disc's edge closer than this (cells)
+  block_margin: 0.25          # cells this close to a sensed obstacle's disc are blocked for the re-plan
