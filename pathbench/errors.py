@@ -32,6 +32,11 @@ class ParameterError(PathbenchError, ValueError):
     """A planner parameter is unknown or outside its allowed range."""
 
 
+class PlannerUnavailableError(PathbenchError, RuntimeError):
+    """A registered planner cannot run here (an optional dependency is missing); the message
+    says how to install it."""
+
+
 class UnknownPlannerError(PathbenchError, KeyError):
     """No planner is registered under the requested name."""
 

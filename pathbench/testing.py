@@ -35,6 +35,9 @@ grid, a wall with a gap, start and goal off the cell centres, a wall with no gap
 
 A planner that applies only to dynamic envs (``env_kinds`` without ``static``, e.g. ``pio``)
 gets the checks that do not plan; the static ones are reported in ``skipped`` with the reason.
+So is determinism for a planner that declares ``repeatable = False`` (e.g. OMPL's, whose
+random streams are seeded once per process and whose anytime runs stop on the clock), and
+every check for one that is ``unavailable`` here (its optional dependency is missing).
 :func:`check_fresh_process` runs the fresh-process replay for many planners in one interpreter.
 """
 
@@ -60,6 +63,8 @@ from pathbench.planners.registry import planner_class
 from pathbench.validation import validate_path
 
 MOVEMENTS = ("octile", "any_angle", "continuous")
+PROPERTIES = ("class attributes", "parameters", "repr", "pickle", "valid paths", "no path",
+              "determinism")
 ENV_KINDS = ("static", "dynamic")
 
 
@@ -118,6 +123,9 @@ def check_planner(name: str, seed: int = 0, fresh_process: bool = True) -> Contr
         test()
         passed.append(prop)
 
+    if cls.unavailable:
+        reason = f"unavailable: {cls.unavailable}"
+        return ContractReport(name, (), {prop: reason for prop in PROPERTIES})
     try:
         planner = cls()
     except Exception as exc:
@@ -135,6 +143,9 @@ def check_planner(name: str, seed: int = 0, fresh_process: bool = True) -> Contr
     first = {q.label: _plan(name, planner, q, seed) for q in QUERIES}
     check("valid paths", lambda: _check_solved(name, first))
     check("no path", lambda: _check_no_path(name, first))
+    if not cls.repeatable:
+        skipped["determinism"] = f"repeatable = False: {cls.repeatable_note}"
+        return ContractReport(name, tuple(passed), skipped)
 
     def determinism() -> None:
         replays = {"the same planner again": planner, "a second planner": cls(**planner.params),

@@ -15,14 +15,24 @@ from pathbench.planners.grid_search import AStar
 from pathbench.planners.registry import unregister
 from pathbench.testing import ContractError, check_fresh_process, check_planner
 
-STATIC = [n for n in pb.list_planners() if "static" in pb.planner_class(n).env_kinds]
+STATIC = [n for n in pb.list_planners() if "static" in pb.planner_class(n).env_kinds
+          and pb.planner_class(n).repeatable and not pb.planner_class(n).unavailable]
 
 
 @pytest.mark.parametrize("name", pb.list_planners())
 def test_registered_planner_keeps_the_contract(name: str) -> None:
+    cls = pb.planner_class(name)
+    if cls.unavailable:
+        assert set(check_planner(name).skipped) == {"class attributes", "parameters", "repr",
+                                                    "pickle", "valid paths", "no path",
+                                                    "determinism"}
+        pytest.skip(cls.unavailable)
     report = check_planner(name, fresh_process=False)  # the fresh process: one test below
     assert {"class attributes", "parameters", "repr", "pickle"} <= set(report.passed)
-    if name in STATIC:
+    if not cls.repeatable:
+        assert {"valid paths", "no path"} <= set(report.passed)
+        assert "repeatable = False" in report.skipped["determinism"]
+    elif name in STATIC:
         assert {"valid paths", "no path", "determinism"} <= set(report.passed)
     else:
         assert {"valid paths", "no path", "determinism"} <= set(report.skipped)

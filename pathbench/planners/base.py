@@ -14,6 +14,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from pathbench.errors import PlannerUnavailableError
 from pathbench.grid import Grid
 from pathbench.planners.params import Param, resolve_params
 from pathbench.validation import validate_and_measure
@@ -52,7 +53,11 @@ class Planner(ABC):
     Class attributes describe the planner: ``param_spec`` its hyperparameters,
     ``movement`` the path model (``octile`` grid moves, ``any_angle`` or ``continuous``),
     ``stochastic`` whether it uses ``rng``, ``env_kinds`` the kinds of environment it
-    applies to (a local-only planner leaves out ``static``).
+    applies to (a local-only planner leaves out ``static``). ``repeatable`` is False for a
+    planner that cannot promise the same result for the same seed (``repeatable_note`` says
+    why; ``check_planner`` then skips determinism); ``unavailable`` is non-empty for one
+    that cannot run here (a missing optional dependency): building it raises
+    ``PlannerUnavailableError`` with that text, the install hint.
     """
 
     name: ClassVar[str] = ""
@@ -60,9 +65,15 @@ class Planner(ABC):
     movement: ClassVar[str] = "octile"
     stochastic: ClassVar[bool] = False
     env_kinds: ClassVar[tuple[str, ...]] = ("static", "dynamic")
+    repeatable: ClassVar[bool] = True
+    repeatable_note: ClassVar[str] = ""
+    unavailable: ClassVar[str] = ""
 
     def __init__(self, **params: Any) -> None:
         owner = self.name or type(self).__name__
+        if self.unavailable:
+            raise PlannerUnavailableError(f"planner {owner!r} is unavailable: "
+                                          f"{self.unavailable}")
         resolved = resolve_params(owner, self.param_spec, params)
         self.params: Mapping[str, Any] = MappingProxyType(resolved)
 
