@@ -33,6 +33,26 @@ def group_options(group: str) -> list[str]:
     return sorted(names)
 
 
+def _runnable(group: str, names: list[str]) -> list[str]:
+    """``names`` without the planners that are unavailable here (one notice line names them)."""
+    if group != "planner":
+        return names
+    from pathbench.planners import planner_class
+
+    missing = {}
+    for name in names:
+        try:
+            reason = planner_class(name).unavailable
+        except Exception:  # a yaml of an unregistered planner: its job reports it
+            reason = ""
+        if reason:
+            missing[name] = reason
+    for reason in dict.fromkeys(missing.values()):
+        left_out = ", ".join(n for n, r in missing.items() if r == reason)
+        print(f"pathbench: planner=all leaves out {left_out}: {reason}", file=sys.stderr)
+    return [n for n in names if n not in missing]
+
+
 def expand_arguments(argv: list[str]) -> list[str]:
     """Replace ``planner=all`` / ``env=all`` by every option; add ``-m`` for comma lists."""
     out, sweep = [], False
@@ -40,7 +60,7 @@ def expand_arguments(argv: list[str]) -> list[str]:
         key, eq, value = arg.partition("=")
         if eq and key in ("planner", "env"):
             if value == "all":
-                value = ",".join(group_options(key))
+                value = ",".join(_runnable(key, group_options(key)))
             sweep |= "," in value
             arg = f"{key}={value}"
         out.append(arg)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import pathbench as pb
+from pathbench.cli import expand_arguments
 from pathbench.errors import PlannerUnavailableError
 from pathbench.maps import paper
 from pathbench.maps.movingai import load_map, load_scenarios
@@ -133,3 +134,5 @@ def test_without_ompl_the_planners_are_listed_and_say_how_to_install_it(monkeypa
             pb.make(name)
         report = check_planner(name)
         assert not report.passed and "unavailable" in report.skipped["valid paths"]
+    swept = expand_arguments(["planner=all", "env=env1"])[1].removeprefix("planner=").split(",")
+    assert "astar" in swept and not set(OMPL) & set(swept)  # planner=all leaves them out
