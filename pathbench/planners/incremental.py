@@ -54,7 +54,6 @@ class IncrementalSearch:
             raise ValueError(f"incremental search method {method!r}; expected one of {METHODS}")
         self.name = method
         self.blocked: np.ndarray | None = None
-        self.searches = 0
 
     def _reset(self, occ: np.ndarray, root: int, target: int) -> None:
         self.shape = occ.shape
@@ -96,7 +95,6 @@ class IncrementalSearch:
         else:
             self.k1, self.k2, self.items, self.size, expansions = kl.lpa_star_repair(*args)
         self.last = target
-        self.searches += 1
         cells = kl.extract_path(self.blocked, self.wp, self.val, root, target)
         if len(cells) == 0:
             return PlanResult.failure(expansions=int(expansions))
