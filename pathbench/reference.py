@@ -8,13 +8,23 @@ blocked). Every any-angle planner's length lies between the two.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from pathbench.geometry import path_length, tidy_path
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_search
-from pathbench.kernels.visibility import convex_corners, visibility_astar
+from pathbench.kernels.theta_star import theta_star_search
+from pathbench.kernels.visibility import (
+    BUCKET,
+    bucket_corners,
+    convex_corners,
+    visibility_astar,
+)
 from pathbench.planners.grid_search import cells_to_path
+
+_SLACK = 1e-9  # relative and absolute widening of the octile bound
 
 
 def octile_optimum(grid: Grid, start: object, goal: object) -> float:
@@ -34,27 +44,39 @@ def octile_optimum(grid: Grid, start: object, goal: object) -> float:
     return path_length(cells_to_path(cells, s, g))
 
 
-def anyangle_optimum(grid: Grid, start: object, goal: object,
-                     return_path: bool = False) -> float | tuple[float, np.ndarray]:
+def anyangle_optimum(grid: Grid, start: object, goal: object, return_path: bool = False,
+                     octile: float | None = None) -> float | tuple[float, np.ndarray]:
     """Exact length of the shortest path from ``start`` to ``goal`` through free space.
 
     The path bends only at convex obstacle corners, so A* over the visibility graph of
     {start, goal, convex corners} (edges tangent at their corner ends, line of sight checked
-    on demand) is exact. ``inf`` when no path exists. With ``return_path`` also returns the
-    path (N x 2 world coordinates, empty when none), which passes ``validate_path``.
+    on demand) is exact. The octile optimum (``octile``, computed when not given) is a
+    free-space path, so it bounds the search (kernels/visibility.py). ``inf`` when no path
+    exists. With ``return_path`` also returns the path (N x 2 world coordinates, empty
+    when none), which passes ``validate_path``.
 
     Raises InvalidQueryError when ``start`` or ``goal`` is not a free point (outside the
     map, in a blocked cell, or on a squeezed corner).
     """
     s, g = grid.check_point(start, "start"), grid.check_point(goal, "goal")
-    corners = convex_corners(grid.occupancy)
+    if octile is None:
+        octile = octile_optimum(grid, s, g)
+    if octile == math.inf:
+        return (math.inf, np.zeros((0, 2))) if return_path else math.inf
+    occ = grid.occupancy
+    corners = convex_corners(occ)
     k = len(corners)
     vx = np.concatenate([corners[:, 0].astype(float), [s[0], g[0]]])
     vy = np.concatenate([corners[:, 1].astype(float), [s[1], g[1]]])
     bx = np.concatenate([corners[:, 2].astype(float), [0.0, 0.0]])
     by = np.concatenate([corners[:, 3].astype(float), [0.0, 0.0]])
-    length, order, _ = visibility_astar(grid.occupancy, vx, vy, bx, by, k, k + 1)
+    order, first, nx = bucket_corners(corners, grid.width, grid.height, BUCKET)
+    theta, _ = theta_star_search(occ, float(s[0]), float(s[1]), float(g[0]), float(g[1]), False)
+    upper = min(octile, path_length(theta)) if len(theta) else octile
+    bound = upper * (1.0 + _SLACK) + _SLACK  # rounding must not cut off an equal path
+    length, vertices, _ = visibility_astar(occ, vx, vy, bx, by, k, k + 1, bound, order, first,
+                                           nx, BUCKET)
     path = np.zeros((0, 2))
-    if len(order):
-        path = tidy_path(np.column_stack([vx[order], vy[order]]), s, g)
+    if len(vertices):
+        path = tidy_path(np.column_stack([vx[vertices], vy[vertices]]), s, g)
     return (float(length), path) if return_path else float(length)
