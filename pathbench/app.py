@@ -17,6 +17,8 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from pathbench import cache
+from pathbench.optima import ANYANGLE_MAX_CELLS
 from pathbench.planners.registry import planner_class
 from pathbench.results import (
     KEY,
@@ -91,11 +93,15 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
         return None
     run = cfg.runner
     timing = str(run.get("timing", "shared"))  # checked by pathbench.settings.runner
+    n_jobs = 1 if timing == "isolated" else inner_jobs(run.n_jobs, _concurrent_jobs())
+    cache.use_directory((sweep_dir or out_dir) / ".cache")  # maps and optima, shared by jobs
     specs = expand_trials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
                           timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
                           compute_anyangle=bool(run.anyangle_reference),
                           smooth=str(cfg.get("smooth", "none")),
-                          label=str(cfg.planner.get("label") or cls.name))
+                          label=str(cfg.planner.get("label") or cls.name),
+                          anyangle_max_cells=int(run.get("anyangle_max_cells", ANYANGLE_MAX_CELLS)),
+                          reference_jobs=n_jobs)
     out_dir.mkdir(parents=True, exist_ok=True)
     resolved = out_dir / "resolved_config.yaml"
     text = OmegaConf.to_yaml(cfg, resolve=True)
@@ -103,7 +109,6 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
         resolved.write_text(text)
     write_job_manifest(out_dir, env_cfg, resolved_cfg, specs)
     label = f"{cfg.planner.get('label') or cls.name}@{specs[0].env}"
-    n_jobs = 1 if timing == "isolated" else inner_jobs(run.n_jobs, _concurrent_jobs())
     with TrialStore(out_dir) as store:  # this job's lock: one run at a time extends its rows
         done = store.keys() | _recorded_elsewhere(sweep_dir, out_dir, specs[0].config_id)
         todo = [s for s in specs if s.key not in done]

@@ -97,13 +97,13 @@ def _movingai(cfg: Mapping[str, Any]) -> list[Query]:
 
 
 def _generator(cfg: Mapping[str, Any]) -> list[Query]:
-    from pathbench.maps.generators import generate
+    from pathbench.maps.generators import generate_cached
 
     params = dict(cfg.get("params") or {})
     first = int(cfg.get("first_seed", 0))
     queries = []
     for seed in range(first, first + int(cfg.get("n_maps", 1))):
-        m = generate(str(cfg["generator"]), seed=seed, **params)
+        m = generate_cached(str(cfg["generator"]), seed=seed, **params)
         queries.append(Query(seed, m.grid, np.asarray(m.start, float), np.asarray(m.goal, float)))
     return queries
 

@@ -20,6 +20,7 @@ from pathbench import provenance
 from pathbench.envs import Environment, build_environment
 from pathbench.errors import PathbenchError
 from pathbench.manifest import encode_map, read_manifest, write_manifest
+from pathbench.optima import configured_status
 from pathbench.results import MANIFEST_FILE
 from pathbench.trial import TrialSpec
 
@@ -79,7 +80,8 @@ def job_manifest(env: Environment, env_cfg: Mapping[str, Any], config: Mapping[s
                 "start": [float(v) for v in q.start], "goal": [float(v) for v in q.goal],
                 "bucket": None if q.bucket is None else int(q.bucket),
                 "optimal_length": optima.get(i, (None, None))[0],
-                "optimal_anyangle": optima.get(i, (None, None))[1]}
+                "optimal_anyangle": optima.get(i, (None, None))[1],
+                "anyangle_status": configured_status(q.grid, config)}
                for i, q in enumerate(env.queries)]
     return {
         "job": {"planner": first.label or first.planner, "algorithm": first.planner,

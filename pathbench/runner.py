@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import os
 import time
 from collections.abc import Callable, Iterable, Mapping
@@ -20,13 +19,12 @@ from typing import Any
 import joblib
 
 from pathbench.envs import Environment, build_environment, canonical_json
+from pathbench.optima import ANYANGLE_MAX_CELLS, query_optima
 from pathbench.planners.base import Planner
 from pathbench.pool import run_supervised
 from pathbench.seeding import env_seed, trial_seed
 from pathbench.trial import TrialSpec, run_trial
 
-# Any-angle optima are exact but cost a visibility-graph search; skip them on large maps.
-ANYANGLE_MAX_CELLS = 128 * 128
 BACKENDS = ("local", "sequential", "dask")
 # A worker's warm-up (env, planner, JIT compile; seconds to a minute here) past this is stuck.
 WARMUP_TIMEOUT_S = 600.0
@@ -50,32 +48,17 @@ def env_key(env_cfg: Mapping[str, Any], env: Environment) -> str:
     return env.name
 
 
-def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, float]]:
-    """(octile optimum, any-angle optimum) per query; published optima are used when known."""
-    from pathbench.reference import anyangle_optimum, octile_optimum
-
-    out = []
-    for q in env.queries:
-        octile = q.optimal_length
-        if octile is None:
-            octile = octile_optimum(q.grid, q.start, q.goal)
-        small = q.grid.width * q.grid.height <= ANYANGLE_MAX_CELLS
-        anyangle = math.nan
-        if compute_anyangle and small:
-            anyangle = anyangle_optimum(q.grid, q.start, q.goal)
-        out.append((float(octile), float(anyangle)))
-    return out
-
-
 def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
                   save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
-                  label: str = "", run: int = 0) -> list[TrialSpec]:
+                  label: str = "", run: int = 0, anyangle_max_cells: int = ANYANGLE_MAX_CELLS,
+                  reference_jobs: int = 1) -> list[TrialSpec]:
     """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
 
     ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
     planner's registered name, so a variant meets the same random streams as the defaults.
-    ``run`` is the index of this run in the job manifest's provenance list.
+    ``run`` is the index of this run in the job manifest's provenance list. The optima come
+    from ``optima.query_optima`` (cached; the missing ones on ``reference_jobs`` threads).
     """
     resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
     if smooth not in ("none", "bspline"):
@@ -84,7 +67,7 @@ def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg
     name = planner_cls.name
     key = env_key(env_cfg, env)
     digest = config_id(name, resolved, env_cfg, smooth)
-    refs = _references(env, compute_anyangle)
+    refs = query_optima(env.queries, compute_anyangle, anyangle_max_cells, reference_jobs)
     params_json = json.dumps(resolved, sort_keys=True)
     env_json = canonical_json(env_cfg)
     return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json, env=key,

@@ -6,7 +6,8 @@ scheduler: null          # dask scheduler address, e.g. tcp://127.0.0.1:8786 (ba
 timeout_s: 300           # per-trial limit in seconds (> 0; null: no limit); past it: status timeout
 warmup_timeout_s: 600    # limit on a worker's warm-up (env, planner, JIT), outside timeout_s
 save_paths: true         # keep each path (path_x, path_y) in trials.parquet, for figures
-anyangle_reference: true # compute the exact any-angle optimum (maps up to 128 x 128)
+anyangle_reference: true # compute the exact any-angle optimum (maps up to anyangle_max_cells)
+anyangle_max_cells: 16384 # larger maps get optimal_anyangle NaN, "not computed" (pathbench/optima.py)
 progress: true           # progress bar over trials (shown on a terminal only)
 timing: shared           # shared: jobs run side by side | isolated: timed jobs one at a time, 1 worker (publishable times)
 max_memory_gb: 8         # refuse a job whose memory estimate (maps x workers, trials x records;

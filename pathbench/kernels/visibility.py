@@ -88,7 +88,7 @@ def _box_distance(x: float, y: float, x0: float, y0: float, x1: float, y1: float
     return math.hypot(dx, dy)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def visibility_astar(occ: np.ndarray, vx: np.ndarray, vy: np.ndarray, bx: np.ndarray,
                      by: np.ndarray, source: int, target: int, bound: float, order: np.ndarray,
                      start: np.ndarray, nx: int, side: int) -> tuple[float, np.ndarray, int]:

@@ -265,3 +265,30 @@ def generate(name: str, **kwargs: Any) -> GeneratedMap:
     if name not in GENERATORS:
         raise ParameterError(f"unknown map generator {name!r}; known: {', '.join(GENERATORS)}")
     return GENERATORS[name](**kwargs)
+
+
+def generate_cached(name: str, **kwargs: Any) -> GeneratedMap:
+    """``generate(name, **kwargs)`` through the on-disk cache (``pathbench.cache``): keyed by
+    the generator's name and arguments and the source of this module and ``grid`` (plus
+    numpy's and scipy's versions, whose random streams and searches it uses), so a map is
+    drawn once and every process after that reads it (a 2048 x 2048 map: seconds and
+    hundreds of MB to draw, a few MB to read)."""
+    import scipy
+
+    from pathbench import cache
+
+    version = cache.code_version(__name__, Grid.__module__)
+    key = cache.content_key("map", version, generator=name, arguments=kwargs,
+                            numpy=np.__version__, scipy=scipy.__version__)
+    stored = cache.load("map", key)
+    if stored is not None:
+        h, w = (int(v) for v in stored["shape"])
+        occ = np.unpackbits(stored["bits"], count=h * w).astype(bool).reshape(h, w)
+        start, goal = (tuple(float(v) for v in stored[k]) for k in ("start", "goal"))
+        return GeneratedMap(Grid(occ, id=str(stored["id"])), start, goal)  # type: ignore[arg-type]
+    m = generate(name, **kwargs)
+    occ = m.grid.occupancy
+    cache.store("map", key, {"bits": np.packbits(occ.ravel()), "shape": np.array(occ.shape),
+                             "start": np.array(m.start), "goal": np.array(m.goal),
+                             "id": np.array(m.grid.id)})
+    return m

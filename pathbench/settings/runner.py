@@ -9,12 +9,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from pathbench.errors import ConfigError, MissingExtraError
+from pathbench.optima import ANYANGLE_MAX_CELLS
 from pathbench.settings import checks
 
 BACKENDS = ("local", "sequential", "dask")  # local: supervised worker processes (pool.py)
 TIMING_MODES = ("shared", "isolated")  # pathbench/app.py: isolated = timed jobs one at a time
 KEYS = ("trials", "n_jobs", "backend", "scheduler", "timeout_s", "warmup_timeout_s", "save_paths",
-        "anyangle_reference", "progress", "max_memory_gb", "timing")
+        "anyangle_reference", "progress", "max_memory_gb", "timing", "anyangle_max_cells")
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class RunnerSettings:
     progress: bool
     max_memory_gb: float
     timing: str
+    anyangle_max_cells: int  # any-angle optimum only on maps of at most this many cells
 
 
 def _n_jobs(value: Any) -> int | str:
@@ -87,6 +89,9 @@ def check_runner(block: Mapping[str, Any]) -> RunnerSettings:
         max_memory_gb=checks.number("runner.max_memory_gb", block.get("max_memory_gb", 8.0),
                                     low=0.0, low_open=True, unit=" of GiB"),
         timing=checks.choice("runner.timing", block.get("timing", "shared"), TIMING_MODES),
+        anyangle_max_cells=checks.integer("runner.anyangle_max_cells",
+                                          block.get("anyangle_max_cells", ANYANGLE_MAX_CELLS),
+                                          low=0),
     )
 
 
