@@ -26,6 +26,7 @@ import json
 import os
 import sys
 import tempfile
+import zipfile
 from collections import Counter
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -102,7 +103,7 @@ def load(kind: str, key: str) -> dict[str, np.ndarray] | None:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {name: data[name] for name in data.files}
-    except (OSError, ValueError, EOFError) as exc:  # e.g. a file cut short by a full disk
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:  # e.g. cut short
         print(f"cache: {path} is unreadable ({type(exc).__name__}); computing it again",
               file=sys.stderr)
         STATS[kind, "miss"] += 1
