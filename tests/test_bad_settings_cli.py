@@ -36,6 +36,7 @@ BAD_SETTINGS = [
     (["env.kind=nosuch"], ["env.kind = 'nosuch'", "'static', 'dynamic'"]),
     (["runner.n_jobs=0"], ["runner.n_jobs = 0", "'auto', an integer >= 1, or -1"]),
     (["runner.timing=fast"], ["runner.timing = 'fast'", "'shared', 'isolated'"]),
+    (["runner.anyangle_max_cells=-5"], ["runner.anyangle_max_cells = -5", "an integer >= 0"]),
     (["+runner.trails=2"], ["runner.trails", "did you mean 'trials'", "max_memory_gb"]),
     (["runner=dask"], ["runner.scheduler is required", "tcp://HOST:8786"]),
     (["env=random", "env.params.width=100000", "env.params.height=100000"],
