@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import weakref
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -50,10 +51,20 @@ def configured_status(grid: Grid, config: Mapping[str, Any]) -> str:
                            int(runner.get("anyangle_max_cells", ANYANGLE_MAX_CELLS)))
 
 
+_map_digests: weakref.WeakKeyDictionary[Grid, str] = weakref.WeakKeyDictionary()
+
+
+def _map_digest(grid: Grid) -> str:
+    """Hash of a grid's cells, once per Grid object (a map with 1000 queries is hashed once)."""
+    if grid not in _map_digests:
+        _map_digests[grid] = cache.content_key("cells", "", occupancy=grid.occupancy)
+    return _map_digests[grid]
+
+
 def reference_key(kind: str, grid: Grid, start: Any, goal: Any) -> str:
     """Cache key of the ``kind`` ("octile" or "anyangle") optimum of a query: the map's
     cells, the exact start and goal, and the reference code."""
-    return cache.content_key(kind, cache.code_version(*_CODE), occupancy=grid.occupancy,
+    return cache.content_key(kind, cache.code_version(*_CODE), cells=_map_digest(grid),
                              start=np.asarray(start, np.float64),
                              goal=np.asarray(goal, np.float64))
 
@@ -73,8 +84,8 @@ def query_optima(queries: Sequence[Any], compute_anyangle: bool = True,
     """(octile optimum, any-angle optimum) of each query (``envs.Query``), in order.
 
     Entries found in the cache are read; the rest are computed on ``n_jobs`` threads (the
-    visibility search runs without the GIL) and stored. Prints one line saying how many
-    were computed and how many read, when any were needed.
+    visibility search runs without the GIL) and stored. With a cache folder, prints one
+    line saying how many were computed and how many read, when any were needed.
     """
     keys = [(None if q.optimal_length is not None
              else reference_key("octile", q.grid, q.start, q.goal),
@@ -89,9 +100,9 @@ def query_optima(queries: Sequence[Any], compute_anyangle: bool = True,
         with cache.locked(f"optima-{batch[:24]}"):  # a job missing the same entries waits
             values.update(_load({k: kind for k, kind in wanted.items() if k not in values}))
             computed = _fill(queries, keys, values, n_jobs)
-    if wanted:
+    if wanted and cache.directory() is not None:
         print(f"reference optima: {computed} computed, {len(wanted) - computed} read from the "
-              f"cache ({cache.directory() or 'off'})")
+              f"cache ({cache.directory()})")
     return [(float(q.optimal_length) if octile is None else values[octile],
              math.nan if anyangle is None else values[anyangle])
             for q, (octile, anyangle) in zip(queries, keys, strict=True)]
