@@ -172,7 +172,7 @@ def test_the_cap_gives_a_not_computed_any_angle_optimum_with_its_reason(cache_di
 def test_a_sweeps_second_job_and_a_resume_read_the_optima(tmp_path: Path, monkeypatch) -> None:
     """Two planners on one generated env: the optima are computed by one job and read by
     the other (they may run at once: the cache lock makes one wait); a resume computes
-    none and rewrites no entry."""
+    none, and a third planner's job runs its trials without drawing a map again."""
     sweep = tmp_path / "sweep"
     args = ["planner=astar,theta_star", "env=random", "env.n_maps=3", "runner.trials=1",
             f"hydra.sweep.dir={sweep}", "runner.progress=false"]
@@ -197,4 +197,19 @@ def test_a_sweeps_second_job_and_a_resume_read_the_optima(tmp_path: Path, monkey
     again = pathbench_cli(*args, cwd=tmp_path, env={})
     assert again.returncode == 0, again.stderr
     assert again.stdout.count("reference optima: 0 computed, 6 read from the cache") == 2
+    assert {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")} == entries
+
+    for entry in (sweep / ".cache" / "map").rglob("*.npz"):  # mark what the cache holds
+        with np.load(entry) as stored:
+            arrays = {name: stored[name] for name in stored.files}
+        arrays["id"] = np.array(f"from-the-cache-{arrays['id']}")
+        with open(entry, "wb") as out:
+            np.savez(out, **arrays)
+    entries = {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")}
+    third = pathbench_cli("-m", "planner=dijkstra", *args[1:], cwd=tmp_path, env={})
+    assert third.returncode == 0, third.stderr
+    assert "dijkstra@random: 3 trials run" in third.stdout
+    dijkstra = load_sweep(sweep).query("planner == 'dijkstra'")
+    assert len(dijkstra) == 3 and dijkstra["map_id"].str.startswith("from-the-cache-").all()
+    # its workers read the maps (the records carry the marked ids), nothing was written again
     assert {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")} == entries
