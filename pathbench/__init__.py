@@ -28,7 +28,9 @@ _EXPORTS = {
     "make": "pathbench.planners", "planner_class": "pathbench.planners",
     "register": "pathbench.planners", "PathCheck": "pathbench.validation",
     "validate_path": "pathbench.validation",
+    "data_path": "pathbench.datasets",
 }
+_SUBMODULES = ("plot",)  # ``pb.plot.map``, ``pb.plot.path``
 
 __all__ = sorted(_EXPORTS)
 
@@ -38,8 +40,10 @@ def __getattr__(name: str) -> Any:
         value = getattr(importlib.import_module(_EXPORTS[name]), name)
         globals()[name] = value
         return value
+    if name in _SUBMODULES:
+        return importlib.import_module(f"pathbench.{name}")
     raise AttributeError(f"module 'pathbench' has no attribute {name!r}")
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+    return sorted([*globals(), *_EXPORTS, *_SUBMODULES])

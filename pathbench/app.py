@@ -102,7 +102,9 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
     if not resolved.exists() or resolved.read_text() != text:
         resolved.write_text(text)
     write_job_manifest(out_dir, env_cfg, resolved_cfg, specs)
-    label = f"{cfg.planner.get('label') or cls.name}@{specs[0].env}"
+    envs = sorted({s.env for s in specs})  # a MovingAI suite: one env key per map
+    where = envs[0] if len(envs) == 1 else f"{env_cfg['name']} ({len(envs)} maps)"
+    label = f"{cfg.planner.get('label') or cls.name}@{where}"
     n_jobs = 1 if timing == "isolated" else inner_jobs(run.n_jobs, _concurrent_jobs())
     with TrialStore(out_dir) as store:  # this job's lock: one run at a time extends its rows
         done = store.keys() | _recorded_elsewhere(sweep_dir, out_dir, specs[0].config_id)

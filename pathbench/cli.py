@@ -116,6 +116,11 @@ def main() -> None:
     """Entry point of the ``pathbench`` command."""
     from pathbench.settings.compose import check_command_line
 
+    if sys.argv[1:2] == ["data"]:  # the bundled data, no Hydra (pathbench/data_cli.py)
+        from pathbench.data_cli import main as data_main
+
+        data_main(sys.argv[2:])
+        return
     if {"-h", "--help"} & set(sys.argv[1:]):
         print(help_text())
         sys.exit(0)

@@ -78,22 +78,39 @@ def _select(cfg: Mapping[str, Any], scenarios: list[Query]) -> list[Query]:
 
 
 def _existing(cfg: Mapping[str, Any], key: str) -> Path:
+    from pathbench.datasets import DataNotFoundError, find
+
     value = cfg.get(key)
     if value in (None, "", "???"):
         raise EnvConfigError(f"env {cfg['name']!r}: env.{key} is required (a path to a MovingAI "
                              f"{'.map' if key == 'map' else '.scen'} file)")
-    path = Path(str(value)).expanduser()
-    if not path.is_file():
-        raise EnvConfigError(f"env {cfg['name']!r}: env.{key} = {str(value)!r}: no such file")
-    return path
+    try:
+        return find(str(value))
+    except DataNotFoundError as exc:
+        raise EnvConfigError(f"env {cfg['name']!r}: env.{key} = {exc}") from None
 
 
 def _movingai(cfg: Mapping[str, Any]) -> list[Query]:
+    """The queries of one map (env.map, env.scen), or of every map of env.suite (each with
+    its X.map.scen), the selection applied to each map."""
     from pathbench.maps.movingai import load_map, load_scenarios
+    from pathbench.maps.suite import suite_pairs
 
-    grid = load_map(_existing(cfg, "map"))
-    scenarios = load_scenarios(_existing(cfg, "scen"), grid=grid)
-    return [Query(s.index, grid, s.start, s.goal, s.bucket, s.optimal_length) for s in scenarios]
+    if cfg.get("suite") is not None:
+        pairs = suite_pairs(cfg["suite"])
+    else:
+        pairs = [(_existing(cfg, "map"), _existing(cfg, "scen"))]
+    queries = []
+    for map_path, scen_path in pairs:
+        grid = load_map(map_path)
+        scenarios = load_scenarios(scen_path, grid=grid)
+        chosen = _select(cfg, [Query(s.index, grid, s.start, s.goal, s.bucket, s.optimal_length)
+                               for s in scenarios])
+        if not chosen:
+            raise EnvConfigError(f"env {cfg['name']!r}: the scenario selection "
+                                 f"{cfg.get('select')} is empty on map {grid.id!r}")
+        queries += chosen
+    return queries
 
 
 def _generator(cfg: Mapping[str, Any]) -> list[Query]:
@@ -136,7 +153,9 @@ def _build_cached(cfg_json: str) -> Environment:
     if source not in SOURCES:
         raise EnvConfigError(f"env {cfg.get('name')!r}: env.source = {source!r} is not allowed; "
                              f"expected one of {', '.join(map(repr, SOURCES))}")
-    queries = _select(cfg, SOURCES[source](cfg))
+    queries = SOURCES[source](cfg)
+    if source != "movingai":  # a MovingAI env selects per map
+        queries = _select(cfg, queries)
     if not queries:
         raise EnvConfigError(f"env {cfg['name']!r}: the scenario selection "
                              f"{cfg.get('select')} is empty")

@@ -75,7 +75,9 @@ def job_manifest(env: Environment, env_cfg: Mapping[str, Any], config: Mapping[s
     first = specs[0]
     maps = {q.grid.id: encode_map(q.grid.occupancy) for q in env.queries}
     optima = {s.query_index: (s.optimal_length, s.optimal_anyangle) for s in specs}
+    env_of = {s.query_index: s.env for s in specs}  # a MovingAI suite: one env key per map
     queries = [{"scenario_id": int(q.scenario_id), "map_id": q.grid.id,
+                "env": env_of.get(i, first.env),
                 "start": [float(v) for v in q.start], "goal": [float(v) for v in q.goal],
                 "bucket": None if q.bucket is None else int(q.bucket),
                 "optimal_length": optima.get(i, (None, None))[0],

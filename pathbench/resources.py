@@ -7,13 +7,15 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
+from pathbench import datasets
+
 PACKAGE_DIR = Path(__file__).resolve().parent
-DATA_DIR = PACKAGE_DIR / "data"
 
 
 def data_path(relative: str) -> str:
-    """Absolute path of a file under pathbench/data (e.g. ``movingai/random-32-32-20.map``)."""
-    return str(DATA_DIR / relative)
+    """Absolute path of a bundled file (e.g. ``movingai/random-32-32-20.map``; see
+    pathbench.datasets)."""
+    return str(datasets.data_path(relative))
 
 
 def register_resolvers() -> None:

@@ -19,7 +19,7 @@ from typing import Any
 
 import joblib
 
-from pathbench.envs import Environment, build_environment, canonical_json
+from pathbench.envs import Environment, Query, build_environment, canonical_json
 from pathbench.planners.base import Planner
 from pathbench.pool import run_supervised
 from pathbench.seeding import env_seed, trial_seed
@@ -42,11 +42,11 @@ def config_id(algorithm: str, resolved_params: Mapping[str, Any], env_cfg: Mappi
     return hashlib.sha1(canonical_json(what).encode()).hexdigest()[:16]
 
 
-def env_key(env_cfg: Mapping[str, Any], env: Environment) -> str:
-    """The env's name in the record; a MovingAI env adds its map (``movingai/den520d``), so
-    a sweep over several maps has a row per map."""
-    if env_cfg.get("source") == "movingai" and env.queries:
-        return f"{env.name}/{env.queries[0].grid.id}"
+def env_key(env_cfg: Mapping[str, Any], env: Environment, query: Query) -> str:
+    """The env's name in a query's records; a MovingAI env adds the query's map
+    (``movingai/den520d``), so a sweep or a suite over several maps has a row per map."""
+    if env_cfg.get("source") == "movingai":
+        return f"{env.name}/{query.grid.id}"
     return env.name
 
 
@@ -82,15 +82,15 @@ def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg
         raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
     env = build_environment(env_cfg)
     name = planner_cls.name
-    key = env_key(env_cfg, env)
+    keys = [env_key(env_cfg, env, q) for q in env.queries]
     digest = config_id(name, resolved, env_cfg, smooth)
     refs = _references(env, compute_anyangle)
     params_json = json.dumps(resolved, sort_keys=True)
     env_json = canonical_json(env_cfg)
-    return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json, env=key,
-                      env_json=env_json, query_index=i, scenario_id=q.scenario_id, trial=t,
-                      seed=trial_seed(base_seed, name, key, q.scenario_id, t),
-                      env_seed=env_seed(base_seed, key, q.scenario_id, t),
+    return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json,
+                      env=keys[i], env_json=env_json, query_index=i, scenario_id=q.scenario_id,
+                      trial=t, seed=trial_seed(base_seed, name, keys[i], q.scenario_id, t),
+                      env_seed=env_seed(base_seed, keys[i], q.scenario_id, t),
                       config_id=digest, timeout_s=timeout_s, save_paths=save_paths,
                       optimal_length=refs[i][0], optimal_anyangle=refs[i][1], smooth=smooth,
                       label=label, run=run)

@@ -36,7 +36,7 @@ def synthetic_sweep() -> Sweep:
 
 
 EXPECTED = {"paths_env1", "paths_dyn_env1", "convergence_env1", "box_env1", "box_dyn_env1",
-            "box_movingai", "ecdf_movingai"}
+            "box_movingai", "ecdf_movingai", "movingai_buckets", "movingai_time_ecdf"}
 
 
 @pytest.fixture(scope="module")

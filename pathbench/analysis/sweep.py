@@ -85,12 +85,13 @@ def load(directory: str | Path, with_maps: bool = True, merge: bool = False) -> 
 def _attach_maps(sweep: Sweep, manifests: dict[str, dict[str, Any]]) -> None:
     """Maps and worlds from the manifests; ``width`` and ``height`` columns on the trials."""
     t = sweep.trials
-    env_of_job = t.groupby("job")["env"].first().to_dict()
+    label_of = t.groupby(["job", "env_name"])["env"].first().to_dict()  # raw env key -> label
     for job, manifest in manifests.items():
-        env = env_of_job.get(job)
+        job_env = manifest.get("job", {}).get("env")
         grids = {map_id: decode_map(entry) for map_id, entry in manifest.get("maps", {}).items()}
         for q in manifest.get("queries", []):
-            if q["map_id"] in grids:
+            env = label_of.get((job, q.get("env", job_env)))  # per query: a suite's maps
+            if q["map_id"] in grids and env is not None:
                 sweep.maps[(env, int(q["scenario_id"]))] = MapView(
                     grids[q["map_id"]], np.asarray(q["start"], float), np.asarray(q["goal"], float))
         for seed, world in manifest.get("worlds", {}).items():

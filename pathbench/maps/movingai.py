@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pathbench.datasets import find
 from pathbench.errors import MapFormatError, ScenarioFormatError
 from pathbench.grid import Grid
 
@@ -182,11 +183,13 @@ def _looks_like_row(row: str, width: int) -> bool:
 def load_map(path: str | os.PathLike[str], max_cells: int = MAX_MAP_CELLS) -> Grid:
     """Read a MovingAI ``.map`` file into a :class:`Grid` whose id is the file stem.
 
-    Passable cells: ``.`` ``G`` ``S``; blocked: ``@`` ``O`` ``T`` ``W``. Exactly ``height``
-    rows of ``width`` characters follow the line ``map``; text after them is ignored. A
-    header with ``width * height > max_cells`` is refused before the rows are read.
+    ``path`` is a file, or the name of a bundled map (``den520d.map``; ``pathbench data
+    list``) when no such file exists. Passable cells: ``.`` ``G`` ``S``; blocked: ``@``
+    ``O`` ``T`` ``W``. Exactly ``height`` rows of ``width`` characters follow the line
+    ``map``; text after them is ignored. A header with ``width * height > max_cells`` is
+    refused before the rows are read.
     """
-    path = Path(path)
+    path = find(path)
     lines = _read_lines(path, MapFormatError)
     height, width, first = _read_header(path, lines, max_cells)
     rows = [row.rstrip(SPACE) for row in lines[first:first + height]]
@@ -292,7 +295,8 @@ def _check_against_grid(path: Path, line: int, sc: Scenario, grid: Grid) -> None
 
 
 def load_scenarios(path: str | os.PathLike[str], grid: Grid | None = None) -> list[Scenario]:
-    """Read a MovingAI ``.scen`` file (first line ``version 1`` or ``version 1.0``).
+    """Read a MovingAI ``.scen`` file (first line ``version 1`` or ``version 1.0``), or the
+    bundled one of that name (``den520d.map.scen``) when no such file exists.
 
     A line that starts with an integer bucket, or has nine fields, is a scenario and must be
     well formed; there must be at least one. Any other text is skipped, but only after the
@@ -300,7 +304,7 @@ def load_scenarios(path: str | os.PathLike[str], grid: Grid | None = None) -> li
     every scenario's map name (without folder and ``.map``) must be the grid's id, its map
     size the grid's size, and its start and goal cells free.
     """
-    path = Path(path)
+    path = find(path)
     lines = _read_lines(path, ScenarioFormatError)
     first = _next_nonblank(lines, 0)
     if first == len(lines):

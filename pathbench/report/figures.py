@@ -16,9 +16,9 @@ from pathlib import Path
 import matplotlib
 import numpy as np
 import pandas as pd
-from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
+from pathbench import plot
 from pathbench.analysis import stats
 from pathbench.analysis.metrics import metric_values
 from pathbench.analysis.sweep import MapView
@@ -40,7 +40,6 @@ EXTRA_COLOURS = ("#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#1b9e77", "#7570b3
 PATHS_DRAWN = 50
 POINTS_DRAWN = 1000
 REPORT_SEED = 0
-MAP_COLOURS = ListedColormap(["#ffffff", "#3a3a3a"])
 RC = {"svg.hashsalt": "pathbench", "svg.fonttype": "path", "font.size": 9,
       "axes.titlesize": 9, "axes.labelsize": 9, "legend.fontsize": 8}
 
@@ -101,15 +100,8 @@ def _log_axis(ax, which: str, values: np.ndarray | None = None) -> None:
 
 def draw_map(ax, view: MapView) -> None:
     """The grid (blocked cells dark) in pathbench's frame, with start (S) and goal (G)."""
-    w, h = view.width, view.height
-    ax.imshow(view.occupancy, cmap=MAP_COLOURS, vmin=0, vmax=1, origin="upper",
-              extent=(0, w, h, 0), interpolation="nearest")
-    if max(w, h) <= 64:  # cell borders (one line collection each way: cheap to draw)
-        ax.vlines(np.arange(1, w), 0, h, colors="#c8c8c8", linewidths=0.3, zorder=1)
-        ax.hlines(np.arange(1, h), 0, w, colors="#c8c8c8", linewidths=0.3, zorder=1)
-    ax.set_xlim(0, w)
-    ax.set_ylim(h, 0)
-    ax.set_aspect("equal")
+    w = view.width
+    plot.map(view.occupancy, ax)
     ax.plot(*view.start, marker="o", markersize=7, color="#2ca02c", markeredgecolor="black",
             linestyle="none", zorder=5)
     ax.plot(*view.goal, marker="*", markersize=11, color="#e31a1c", markeredgecolor="black",
@@ -178,12 +170,14 @@ def paths_figure(trials: pd.DataFrame, view: MapView, colours: Mapping[str, str]
         ok = g[g["measured"] & g["path_x"].notna()]
         drawn = ok.iloc[drawn_sample(len(ok), PATHS_DRAWN)]
         for x, y in zip(drawn["path_x"], drawn["path_y"], strict=True):
-            ax.plot(x, y, color=colour, linewidth=0.8, alpha=0.35, zorder=2, rasterized=True)
+            plot.path(np.column_stack([x, y]), ax, color=colour, linewidth=0.8, alpha=0.35,
+                      rasterized=True)
         label = f"{planner}\n{int(g['success'].sum())}/{len(g)} solved"
         collided = int((g["status"] == "collided").sum())
         if len(ok):
             best = _median_trial(ok)
-            ax.plot(best["path_x"], best["path_y"], color=colour, linewidth=2.0, zorder=4)
+            plot.path(np.column_stack([best["path_x"], best["path_y"]]), ax, color=colour,
+                      linewidth=2.0, zorder=4)
             label += f", median length {best['length']:.3f}"
             if tracks is not None:
                 _draw_obstacles(ax, tracks(best))

@@ -16,14 +16,15 @@ from matplotlib.figure import Figure
 from pathbench.analysis.render import Table, markdown_block, slug, write_table
 from pathbench.analysis.summary import summary
 from pathbench.analysis.sweep import Sweep, obstacle_tracks
-from pathbench.report import figures, paper_values
+from pathbench.report import figures, movingai_views, paper_values
 from pathbench.report import tables as tb
 
 # ----------------------------------------------------------------- what a report holds
 
 
 def report_tables(trials: pd.DataFrame) -> list[Table]:
-    """Summary, failures, paper vs pathbench (if a paper env ran), buckets, pairwise, trials."""
+    """Summary, failures, paper vs pathbench (if a paper env ran), buckets and the GPPC-style
+    summary (MovingAI), pairwise, trials."""
     pairs = tb.pairwise(trials)
     out = [summary(trials), tb.failures(trials)]
     if set(trials["env"]) & {t.env for t in paper_values.TABLES}:
@@ -31,6 +32,9 @@ def report_tables(trials: pd.DataFrame) -> list[Table]:
     buckets = tb.by_bucket(trials)
     if buckets is not None:
         out.append(buckets)
+    gppc = movingai_views.gppc_summary(trials)
+    if gppc is not None:
+        out.append(gppc)
     out.append(pairs)
     out += [tb.paper_layout(trials, env, name=f"trials_{slug(env)}")
             for env in sorted(trials["env"].unique())]
@@ -154,7 +158,9 @@ def write_report(sweep: Sweep, out: str | Path, with_figures: bool = True) -> Pa
         with figures.style():
             _add(figs, out / "figures", "time_vs_size", "Planning time against map size",
                  figures.time_vs_size_figure(t, colours))
-    shown = {"summary", "failures", "paper_vs_pathbench", "buckets"}
+            for name, caption, fig in movingai_views.views(t, colours):
+                _add(figs, out / "figures", name, caption, fig)
+    shown = {"summary", "failures", "paper_vs_pathbench", "buckets", "gppc"}
     parts = ["# pathbench report\n\n", _provenance(sweep), "\n\n"]
     parts += [markdown_block(x) + "\n" for x in tabs if x.name in shown]
     parts += ["## All tables\n\n", _table_links(tabs), "\n"]

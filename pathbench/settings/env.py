@@ -21,7 +21,7 @@ KINDS = ("static", "dynamic")
 COMMON_KEYS = ("name", "kind", "source", "select", "dynamic")
 SOURCE_KEYS: dict[str, tuple[str, ...]] = {  # keys each source of pathbench/envs.py reads
     "paper": ("map",),
-    "movingai": ("map", "scen"),
+    "movingai": ("map", "scen", "suite"),
     "generator": ("generator", "params", "n_maps", "first_seed"),
     "family": ("sizes", "n", "density", "seed", "corner", "max_side", "tolerance"),
 }
@@ -106,15 +106,17 @@ def _family(block: Mapping[str, Any]) -> tuple[int, int, int, int]:
 
 
 def _file(block: Mapping[str, Any], key: str) -> Path:
+    from pathbench.datasets import DataNotFoundError, find
+
     value = block.get(key)
     suffix = ".map" if key == "map" else ".scen"
     if value in (None, "", "???") or not isinstance(value, str):
         raise checks.bad(f"env.{key}", value, f"the path of a MovingAI {suffix} file")
-    path = Path(value).expanduser()
-    if not path.is_file():
-        raise ConfigError(f"env.{key} = {value!r}: no such file; expected the path of a "
-                          f"MovingAI {suffix} file")
-    return path
+    try:
+        return find(value)
+    except DataNotFoundError as exc:
+        raise ConfigError(f"env.{key} = {exc}; expected the path of a MovingAI {suffix} "
+                          f"file or a bundled name") from None
 
 
 def _movingai_size(path: Path) -> tuple[int, int]:
@@ -129,11 +131,25 @@ def _movingai_size(path: Path) -> tuple[int, int]:
     return size.get("width", 0), size.get("height", 0)
 
 
-def _movingai(block: Mapping[str, Any]) -> tuple[int, int, int, int]:
-    width, height = _movingai_size(_file(block, "map"))
-    with open(_file(block, "scen"), encoding="latin-1") as f:
-        lines = sum(1 for line in f if line.strip())
-    return width, height, 1, max(0, lines - 1)  # the first line is 'version 1'
+def _movingai_maps(block: Mapping[str, Any]) -> list[tuple[int, int, int]]:
+    """(width, height, scenario lines) of each map of a MovingAI env: env.map, or every map
+    of env.suite (pathbench.maps.suite)."""
+    from pathbench.errors import EnvConfigError
+    from pathbench.maps.suite import suite_pairs
+
+    if block.get("suite") is not None:
+        try:
+            pairs = suite_pairs(block["suite"])
+        except EnvConfigError as exc:
+            raise ConfigError(str(exc)) from None
+    else:
+        pairs = [(_file(block, "map"), _file(block, "scen"))]
+    sizes = []
+    for map_path, scen_path in pairs:
+        with open(scen_path, encoding="latin-1") as f:
+            lines = sum(1 for line in f if line.strip())
+        sizes.append((*_movingai_size(map_path), max(0, lines - 1)))  # line 1: 'version 1'
+    return sizes
 
 
 def _paper(block: Mapping[str, Any]) -> tuple[int, int, int, int]:
@@ -144,7 +160,7 @@ def _paper(block: Mapping[str, Any]) -> tuple[int, int, int, int]:
     return width, height, 1, 1
 
 
-_SIZES = {"paper": _paper, "movingai": _movingai, "generator": _generator, "family": _family}
+_SIZES = {"paper": _paper, "generator": _generator, "family": _family}
 
 
 def _dynamic(name: str, block: Mapping[str, Any]) -> None:
@@ -173,5 +189,9 @@ def check_env(block: Mapping[str, Any]) -> EnvSettings:
     if has_block:
         _dynamic(name, block)
     mode, n = _select(block)
+    if source == "movingai":  # the selection applies to each map
+        maps = _movingai_maps(block)
+        return EnvSettings(name, kind, source, max(m[0] for m in maps), max(m[1] for m in maps),
+                           len(maps), sum(_selected(mode, n, m[2]) for m in maps))
     width, height, n_maps, available = _SIZES[source](block) if source in _SIZES else (0, 0, 1, 1)
     return EnvSettings(name, kind, source, width, height, n_maps, _selected(mode, n, available))
