@@ -1,7 +1,7 @@
 """What a job's manifest holds, built from its env and trial specs (pathbench.manifest).
 
 Everything a figure of the job needs is put here once, so ``pathbench-report`` draws from
-saved data only: each map (packed bits), each query's start, goal and optima, and for a
+saved data only: each map (packed bits), each query's env key, start, goal and optima, and for a
 dynamic env the obstacle tracks of every trial's world (exact piecewise-linear
 breakpoints, by env seed).
 """

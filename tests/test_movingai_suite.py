@@ -177,3 +177,14 @@ def test_the_gppc_summary_counts_queries_time_and_failures():
     assert (pooled["maps"], pooled["queries"], pooled["failures"]) == (2, 4, 1)
     assert pooled["total_time_s"] == pytest.approx(0.017)
     assert gppc_summary(trials[trials["env"] == "paper"]) is None
+
+
+def test_a_bad_suite_stops_the_command_before_any_trial(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "pathbench", "planner=astar", "env=movingai",
+                          "env.suite=maps/*.map", f"hydra.run.dir={tmp_path / 'run'}"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                         env=dict(os.environ))
+    assert res.returncode == 2
+    assert res.stderr.startswith("pathbench: error: env.suite entry 'maps/*.map' matched no "
+                                 ".map file")
+    assert not (tmp_path / "run").exists()
