@@ -89,7 +89,7 @@ SCHEMA: dict[str, str] = {
 }
 
 # A trial's identity for resume: the same configuration, query, trial and seed.
-KEY = ("planner", "config_id", "scenario_id", "trial", "seed")
+KEY = ("planner", "config_id", "env", "scenario_id", "trial", "seed")  # env: a suite's map
 
 
 class SchemaVersionError(ValueError):
@@ -334,12 +334,12 @@ class TrialStore:
             os.close(self._lock_fd)  # closing the file releases the flock
             self._lock_fd = None
 
-    def keys(self) -> set[tuple[str, str, int, int, int]]:
+    def keys(self) -> set[tuple[str, str, str, int, int, int]]:
         """Resume keys of every row the store holds (reads only the key columns)."""
         pending = done_keys(records_to_frame(self._new)) if self._new else set()
         return self._disk_keys() | pending
 
-    def _disk_keys(self) -> set[tuple[str, str, int, int, int]]:
+    def _disk_keys(self) -> set[tuple[str, str, str, int, int, int]]:
         try:
             return done_keys(read_trials(self.directory, columns=KEY))
         except FileNotFoundError:
@@ -439,8 +439,9 @@ def _lock(path: Path) -> int:
     return fd
 
 
-def done_keys(frame: pd.DataFrame) -> set[tuple[str, str, int, int, int]]:
-    """Resume keys (planner, config_id, scenario_id, trial, seed) of the trials a table holds."""
+def done_keys(frame: pd.DataFrame) -> set[tuple[str, str, str, int, int, int]]:
+    """Resume keys (planner, config_id, env, scenario_id, trial, seed) of the trials a table
+    holds."""
     cols = frame[list(KEY)]
-    return {(str(p), str(c), int(s), int(t), int(seed))
-            for p, c, s, t, seed in cols.itertuples(index=False)}
+    return {(str(p), str(c), str(e), int(s), int(t), int(seed))
+            for p, c, e, s, t, seed in cols.itertuples(index=False)}

@@ -51,9 +51,11 @@ class TrialSpec:
     run: int = 0  # which of the job manifest's runs (provenance) this trial belongs to
 
     @property
-    def key(self) -> tuple[str, str, int, int, int]:
-        """Identity used for resume: (planner label, config_id, scenario_id, trial, seed)."""
-        return self.label or self.planner, self.config_id, self.scenario_id, self.trial, self.seed
+    def key(self) -> tuple[str, str, str, int, int, int]:
+        """Identity used for resume: (planner label, config_id, env key, scenario_id, trial,
+        seed); the env key tells a MovingAI suite's maps apart (their scenario ids repeat)."""
+        return (self.label or self.planner, self.config_id, self.env, self.scenario_id,
+                self.trial, self.seed)
 
 
 class TrialTimeout(Exception):

@@ -8,6 +8,7 @@ import os
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +54,9 @@ def test_a_folder_pairs_every_map_with_its_scenarios(tmp_path, movingai_dir):
     assert sorted({s.env for s in specs}) == ["movingai/arena", "movingai/room-32-32-4"]
     assert len({(s.env, s.scenario_id, s.trial) for s in specs}) == len(specs) == 12
     assert len({s.seed for s in specs}) == 12
+    # resume tells the maps apart by env key, not only by a (32-bit) seed
+    assert len({s.key for s in specs}) == 12
+    assert replace(specs[0], env="movingai/room-32-32-4").key != specs[0].key
     settings = check_env(_env(str(folder)))
     assert (settings.n_maps, settings.n_scenarios, settings.width) == (2, 6, 49)
 
@@ -120,13 +124,17 @@ def test_a_two_map_suite_gives_two_rows_in_the_summary_and_the_report(tmp_path, 
     folder = _suite_dir(tmp_path, movingai_dir, {"arena": "arena.map.scen",
                                                  "room-32-32-4": "room-32-32-4-random-1.scen"})
     sweep = tmp_path / "sweep"
-    res = subprocess.run([sys.executable, "-m", "pathbench", "-m", "planner=astar",
-                          "env=movingai", f"env.suite={folder}/*.map", "env.select.n=4",
-                          "runner.trials=1", "runner.progress=false", f"hydra.sweep.dir={sweep}"],
-                         cwd=tmp_path, capture_output=True, text=True, timeout=900,
+    command = [sys.executable, "-m", "pathbench", "-m", "planner=astar", "env=movingai",
+               f"env.suite={folder}/*.map", "env.select.n=4", "runner.trials=1",
+               "runner.progress=false", f"hydra.sweep.dir={sweep}"]
+    res = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=900,
                          env=dict(os.environ))
     assert res.returncode == 0, res.stderr
     assert "astar@movingai (2 maps): 8 trials run" in res.stdout
+    again = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=900,
+                           env=dict(os.environ))
+    assert again.returncode == 0, again.stderr
+    assert "astar@movingai (2 maps): 0 trials run, 8 already recorded" in again.stdout
     trials = load_sweep(sweep)
     assert trials.groupby("env").size().to_dict() == {"movingai/arena": 4,
                                                       "movingai/room-32-32-4": 4}

@@ -22,7 +22,7 @@ def run(directory, trials, flush_every_s=0.0) -> None:
     with TrialStore(directory, flush_every_s=flush_every_s) as store:
         done = store.keys()
         for i in trials:
-            if ("p", "c", 0, i, i) not in done:
+            if ("p", "c", "e", 0, i, i) not in done:
                 store.add([record(i)])
 
 
