@@ -1,7 +1,7 @@
 """What a job's manifest holds, built from its env and trial specs (pathbench.manifest).
 
 Everything a figure of the job needs is put here once, so ``pathbench-report`` draws from
-saved data only: each map (packed bits), each query's start, goal and optima, and for a
+saved data only: each map (packed bits), each query's env key, start, goal and optima, and for a
 dynamic env the obstacle tracks of every trial's world (exact piecewise-linear
 breakpoints, by env seed).
 """
@@ -76,7 +76,9 @@ def job_manifest(env: Environment, env_cfg: Mapping[str, Any], config: Mapping[s
     first = specs[0]
     maps = {q.grid.id: encode_map(q.grid.occupancy) for q in env.queries}
     optima = {s.query_index: (s.optimal_length, s.optimal_anyangle) for s in specs}
+    env_of = {s.query_index: s.env for s in specs}  # a MovingAI suite: one env key per map
     queries = [{"scenario_id": int(q.scenario_id), "map_id": q.grid.id,
+                "env": env_of.get(i, first.env),
                 "start": [float(v) for v in q.start], "goal": [float(v) for v in q.goal],
                 "bucket": None if q.bucket is None else int(q.bucket),
                 "optimal_length": optima.get(i, (None, None))[0],

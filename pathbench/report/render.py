@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from pathbench.analysis.render import Table, markdown_block, slug, write_table
 from pathbench.analysis.summary import summary
 from pathbench.analysis.sweep import Sweep, obstacle_tracks
-from pathbench.report import figures, html, paper_values
+from pathbench.report import figures, html, movingai_views, paper_values
 from pathbench.report import tables as tb
 
 # ----------------------------------------------------------------- what a report holds
@@ -29,7 +29,8 @@ UNTABLED = ("path_x", "path_y", "path_t", "convergence", "info", "started_at", "
 
 
 def report_tables(trials: pd.DataFrame) -> list[Table]:
-    """Summary, failures, paper vs pathbench (if a paper env ran), buckets, pairwise, trials."""
+    """Summary, failures, paper vs pathbench (if a paper env ran), buckets and the GPPC-style
+    summary (MovingAI), pairwise, trials."""
     trials = trials.drop(columns=[c for c in UNTABLED if c in trials])
     pairs = tb.pairwise(trials)
     out = [summary(trials), tb.failures(trials)]
@@ -38,6 +39,9 @@ def report_tables(trials: pd.DataFrame) -> list[Table]:
     buckets = tb.by_bucket(trials)
     if buckets is not None:
         out.append(buckets)
+    gppc = movingai_views.gppc_summary(trials)
+    if gppc is not None:
+        out.append(gppc)
     out.append(pairs)
     out += [tb.paper_layout(trials, env, name=f"trials_{slug(env)}", max_rows=TRIAL_ROWS)
             for env in sorted(trials["env"].unique())]
@@ -163,9 +167,11 @@ def write_report(sweep: Sweep, out: str | Path, with_figures: bool = True,
         with figures.style():
             _add(figs, out / "figures", "time_vs_size", "Planning time against map size",
                  figures.time_vs_size_figure(t, colours))
+            for name, caption, fig in movingai_views.views(t, colours):
+                _add(figs, out / "figures", name, caption, fig)
     if with_html:
         html.write_html(sweep, out, tabs, _provenance(sweep).replace("`", ""), figs)
-    shown = {"summary", "failures", "paper_vs_pathbench", "buckets"}
+    shown = {"summary", "failures", "paper_vs_pathbench", "buckets", "gppc"}
     parts = ["# pathbench report\n\n", _provenance(sweep), "\n\n"]
     parts += [markdown_block(x) + "\n" for x in tabs if x.name in shown]
     parts += ["## All tables\n\n", _table_links(tabs), "\n"]
