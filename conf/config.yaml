@@ -21,5 +21,7 @@ hydra:
   callbacks:
     summary:
       _target_: pathbench.hydra_callbacks.SweepSummary
+    progress:  # after summary: its end (the last count) comes before the summary's
+      _target_: pathbench.hydra_callbacks.SweepProgress
   job:
     chdir: false

@@ -8,16 +8,15 @@ recorded are skipped (resume), and a run with nothing left to do writes nothing.
 from __future__ import annotations
 
 import os
-import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
 from pathbench.planners.registry import planner_class
+from pathbench.progress import job_progress
 from pathbench.results import (
     KEY,
     MANIFEST_FILE,
@@ -44,13 +43,6 @@ def _concurrent_jobs() -> int:
         return 1
     n = OmegaConf.select(hc, "launcher.n_jobs", default=1)
     return (os.cpu_count() or 1) if n in (None, -1) else max(1, int(n))
-
-
-def _progress(total: int, label: str, enabled: bool) -> Any:
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, desc=label, unit="trial", disable=None if enabled else True,
-                leave=False, file=sys.stderr)
 
 
 @contextmanager
@@ -111,7 +103,7 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
             index = add_run(out_dir, run_provenance(timing, n_jobs))
             todo = [replace(s, run=index) for s in todo]
         with _timing_slot(timing, sweep_dir or out_dir.parent), \
-                _progress(len(todo), label, bool(run.progress)) as bar:
+                job_progress(len(todo), label, bool(run.progress), sweep_dir is not None) as bar:
             run_trials(todo, n_jobs=n_jobs, backend=str(run.backend), scheduler=run.scheduler,
                        on_records=store.add, progress=bar.update,
                        warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S))

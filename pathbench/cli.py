@@ -1,14 +1,17 @@
 """Console scripts. ``pathbench`` is a Hydra app over conf/ (packaged as pathbench/conf).
 
 ``planner=all`` and ``env=all`` are expanded here, before Hydra parses the command line,
-into the comma list of every option, and a comma list turns on ``-m`` (multirun). Every
-job's settings are then checked (pathbench.settings) before Hydra starts; pathbench's own
-errors print as one line, ``pathbench: error: ...``, and exit with status 2
-(``HYDRA_FULL_ERROR=1`` shows the traceback instead).
+into the comma list of every option (with ``--config-dir DIR``, DIR's options too), and a
+comma list turns on ``-m`` (multirun). Every job's settings are then checked
+(pathbench.settings) before Hydra starts; pathbench's own errors print as one line,
+``pathbench: error: ...``, and exit with status 2 (``HYDRA_FULL_ERROR=1`` shows the
+traceback instead). ``--dry-run`` counts the jobs and trials and exits (pathbench/dry_run.py);
+a first word from SUBCOMMANDS (``list``, ``describe``) runs that command instead of Hydra.
 """
 
 from __future__ import annotations
 
+import importlib
 import sys
 import textwrap
 from pathlib import Path
@@ -19,13 +22,23 @@ from omegaconf import DictConfig
 
 from pathbench.console import reporting_errors
 from pathbench.resources import config_dir, register_resolvers
+from pathbench.settings.compose import config_dir_argument
 
 register_resolvers()
 
+# pathbench WORD ...: WORD's command ("module:function", called with the rest of the line,
+# returning the exit status) instead of the Hydra app.
+SUBCOMMANDS = {
+    "list": "pathbench.catalog:list_command",
+    "describe": "pathbench.catalog:describe_command",
+}
 
-def group_options(group: str) -> list[str]:
-    """Option names of a config group: its yaml files, plus registered planners without one."""
-    names = {p.stem for p in (config_dir() / group).glob("*.yaml")}
+
+def group_options(group: str, user_dir: str | None = None) -> list[str]:
+    """Option names of a config group: its yaml files (and those of ``user_dir``, the
+    ``--config-dir``), plus registered planners without one."""
+    dirs = [config_dir()] + ([Path(user_dir)] if user_dir else [])
+    names = {p.stem for d in dirs for p in (d / group).glob("*.yaml")}
     if group == "planner":
         from pathbench.planners import list_planners
 
@@ -34,13 +47,16 @@ def group_options(group: str) -> list[str]:
 
 
 def expand_arguments(argv: list[str]) -> list[str]:
-    """Replace ``planner=all`` / ``env=all`` by every option; add ``-m`` for comma lists."""
+    """Replace ``planner=all`` / ``env=all`` by every option (those of ``--config-dir`` too:
+    a tuned config joins ``all`` only where its folder is on the search path); add ``-m``
+    for comma lists."""
     out, sweep = [], False
+    user_dir = config_dir_argument(argv)
     for arg in argv:
         key, eq, value = arg.partition("=")
         if eq and key in ("planner", "env"):
             if value == "all":
-                value = ",".join(group_options(key))
+                value = ",".join(group_options(key, user_dir))
             sweep |= "," in value
             arg = f"{key}={value}"
         out.append(arg)
@@ -49,7 +65,7 @@ def expand_arguments(argv: list[str]) -> list[str]:
     return out
 
 
-def _register_plugin_planner_configs() -> None:
+def register_plugin_planner_configs() -> None:
     """Give third-party planners without a yaml a default config in the planner group."""
     from hydra.core.config_store import ConfigStore
 
@@ -66,6 +82,9 @@ def _register_plugin_planner_configs() -> None:
 HELP_EXAMPLES = """\
   pathbench planner=astar env=env1                     one planner on one env
   pathbench planner=all env=env1,env2                  a sweep (a comma list turns on -m)
+  pathbench --dry-run planner=all env=env1,env2        its jobs and trial counts; runs nothing
+  pathbench list planners                              planners (also: envs, experiments)
+  pathbench describe aco                               a planner's parameters and defaults
   pathbench -m experiment=paper_static                 the paper's static comparison
   pathbench planner=aco env=random runner=quick seed=3 env.params.density=0.3
   pathbench --config-dir ./conf planner=my_tuned       your own configs (./conf/planner/...)
@@ -79,7 +98,8 @@ def help_text() -> str:
                             initial_indent=f"  {g + ':':<12}", subsequent_indent=" " * 14)
               for g in ("planner", "env", "runner", "experiment")]
     return "\n".join([
-        "usage: pathbench [-m] [GROUP=OPTION ...] [KEY=VALUE ...] [HYDRA OPTIONS]", "",
+        "usage: pathbench [-m] [--dry-run] [GROUP=OPTION ...] [KEY=VALUE ...] [HYDRA OPTIONS]",
+        f"       pathbench {'|'.join(SUBCOMMANDS)} ...   (pathbench list --help)", "",
         "Run path planners on environments; every trial is a row of trials.parquet.", "",
         "examples:", HELP_EXAMPLES, "",
         "config groups (GROUP=OPTION; a comma list or 'all' sweeps):", *groups,
@@ -112,15 +132,40 @@ def _pathbench(cfg: DictConfig) -> None:
         print_summary(out.parent)
 
 
+def subcommand(word: str) -> object:
+    """The function SUBCOMMANDS names for ``word``."""
+    module, _, function = SUBCOMMANDS[word].partition(":")
+    return getattr(importlib.import_module(module), function)
+
+
+def dry_run(argv: list[str]) -> None:
+    """Print every job of ARGV with its trial counts (pathbench/dry_run.py)."""
+    from pathbench.dry_run import count_jobs, render
+
+    print(render(reporting_errors("pathbench", lambda: count_jobs(argv))))
+
+
 def main() -> None:
     """Entry point of the ``pathbench`` command."""
     from pathbench.settings.compose import check_command_line
 
-    if {"-h", "--help"} & set(sys.argv[1:]):
+    argv = sys.argv[1:]
+    if argv and argv[0] in SUBCOMMANDS:
+        sys.exit(reporting_errors("pathbench", lambda: subcommand(argv[0])(argv[1:])))
+    if {"-h", "--help"} & set(argv):
         print(help_text())
         sys.exit(0)
-    _register_plugin_planner_configs()
-    argv = expand_arguments(sys.argv[1:])
-    reporting_errors("pathbench", lambda: check_command_line(config_dir(), argv))
+    register_plugin_planner_configs()
+    argv = expand_arguments([a for a in argv if a != "--dry-run"])
+    jobs = reporting_errors("pathbench", lambda: check_command_line(config_dir(), argv))
+    if "--dry-run" in sys.argv[1:]:
+        dry_run(argv)
+        sys.exit(0)
+    if jobs:
+        from pathbench.jit_cache import compile_notice
+
+        notice = compile_notice()
+        if notice:
+            print(notice, file=sys.stderr, flush=True)
     sys.argv = [sys.argv[0], *argv]
     _pathbench()

@@ -1,12 +1,14 @@
-"""Hydra callbacks: the summary table and the full report at the end of every multirun."""
+"""Hydra callbacks: the sweep's progress line while a multirun runs; the summary table and
+the full report at its end."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Any
 
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from pathbench.analysis.end_of_run import print_summary
 from pathbench.results import PARTS_DIR, TRIALS_FILE
@@ -51,3 +53,20 @@ def _report_is_current(sweep: Path) -> bool:
         return False
     files = [*sweep.rglob(TRIALS_FILE), *sweep.rglob(f"{PARTS_DIR}/part-*.parquet")]
     return bool(files) and max(f.stat().st_mtime for f in files) < readme.stat().st_mtime
+
+
+class SweepProgress(Callback):
+    """One line for the whole sweep (pathbench/progress.py): recorded/total trials, rate,
+    time left; plain lines off a terminal. Off with ``runner.progress=false``. The launcher
+    pickles callbacks to its workers, so the monitor lives in pathbench.progress, by sweep."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        if OmegaConf.select(config, "runner.progress", default=True):
+            from pathbench.progress import start_sweep_monitor
+
+            start_sweep_monitor(Path(config.hydra.sweep.dir), sys.argv[1:])
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        from pathbench.progress import stop_sweep_monitor
+
+        stop_sweep_monitor(Path(config.hydra.sweep.dir))

@@ -70,21 +70,25 @@ def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, f
 def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
                   save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
-                  label: str = "", run: int = 0) -> list[TrialSpec]:
+                  label: str = "", run: int = 0, env: Environment | None = None,
+                  references: bool = True) -> list[TrialSpec]:
     """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
 
     ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
     planner's registered name, so a variant meets the same random streams as the defaults.
-    ``run`` is the index of this run in the job manifest's provenance list.
+    ``run`` is the index of this run in the job manifest's provenance list. ``env``: the
+    env ``env_cfg`` builds, if built already; ``references=False`` leaves the optimal
+    lengths NaN (``--dry-run`` counts trials and needs no optimum).
     """
     resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
     if smooth not in ("none", "bspline"):
         raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
-    env = build_environment(env_cfg)
+    env = env if env is not None else build_environment(env_cfg)
     name = planner_cls.name
     key = env_key(env_cfg, env)
     digest = config_id(name, resolved, env_cfg, smooth)
-    refs = _references(env, compute_anyangle)
+    refs = (_references(env, compute_anyangle) if references
+            else [(math.nan, math.nan)] * len(env.queries))
     params_json = json.dumps(resolved, sort_keys=True)
     env_json = canonical_json(env_cfg)
     return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json, env=key,

@@ -7,7 +7,7 @@ timeout_s: 300           # per-trial limit in seconds (> 0; null: no limit); pas
 warmup_timeout_s: 600    # limit on a worker's warm-up (env, planner, JIT), outside timeout_s
 save_paths: true         # keep each path (path_x, path_y) in trials.parquet, for figures
 anyangle_reference: true # compute the exact any-angle optimum (maps up to 128 x 128)
-progress: true           # progress bar over trials (shown on a terminal only)
+progress: true           # progress line: the job's (single run) or the sweep's (multirun); plain lines off a terminal
 timing: shared           # shared: jobs run side by side | isolated: timed jobs one at a time, 1 worker (publishable times)
 max_memory_gb: 8         # refuse a job whose memory estimate (maps x workers, trials x records;
                          #   pathbench/settings/memory.py) is above this many GiB

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from pathbench.analysis.sweep import load
@@ -22,7 +23,8 @@ PROGRAM = "pathbench-report"
 EXAMPLES = """examples:
   pathbench-report multirun/2026-01-01/12-00-00             report into SWEEP_DIR/report
   pathbench-report outputs/2026-01-01/12-00-00 --out rep    a single run, report into rep/
-  pathbench-report SWEEP --no-figures                       tables only (fast)"""
+  pathbench-report SWEEP --no-figures                       tables only (fast)
+  pathbench-report NEW --against OLD                        what changed: a regression table"""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -41,13 +43,38 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--no-figures", action="store_true", help="tables only")
     p.add_argument("--merge", action="store_true",
                    help="report every sweep under SWEEP_DIR together (refused otherwise)")
+    p.add_argument("--against", type=Path, default=None, metavar="OLD",
+                   help="compare SWEEP_DIR with the sweep OLD instead (per env, planner, map "
+                        "and metric; written to --out, default SWEEP_DIR/report/against)")
+    p.add_argument("--threshold", type=float, default=5.0, metavar="PCT",
+                   help="with --against: flag changes larger than this many %% (default 5)")
+    p.add_argument("--alpha", type=float, default=0.05,
+                   help="with --against: flag Holm-adjusted p below this (default 0.05)")
     return p
+
+
+def against(args: argparse.Namespace) -> int:
+    """``--against OLD``: the regression table of SWEEP_DIR against OLD, and its flags."""
+    from pathbench.report.compare import flagged_lines, write_comparison
+
+    new = load(args.sweep_dir, with_maps=False, merge=args.merge)
+    old = load(args.against, with_maps=False, merge=args.merge)
+    out = args.out if args.out is not None else args.sweep_dir / "report" / "against"
+    readme, table, notes = write_comparison(new, old, out, str(args.sweep_dir),
+                                            str(args.against), args.alpha, args.threshold)
+    for line in [*notes, *flagged_lines(table)]:
+        print(line)
+    flagged = int((table.frame["flag"] != "").sum())
+    print(f"{flagged} of {len(table.frame)} comparisons flagged -> {readme}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pathbench-report``; exit status 2 when the folder holds no trials or
     pathbench finds its content wrong (one line on stderr)."""
     args = parser().parse_args(argv)
+    if args.against is not None:
+        return _reporting(lambda: against(args))
     try:
         sweep = load(args.sweep_dir, with_maps=not args.no_figures, merge=args.merge)
     except (FileNotFoundError, ValueError, PathbenchError) as exc:
@@ -62,6 +89,17 @@ def main(argv: list[str] | None = None) -> int:
         paper = write_paper_report(sweep, args.paper, with_figures=not args.no_figures)
         print(f"the paper's reproduction -> {paper}")
     return 0
+
+
+def _reporting(call: Callable[[], int]) -> int:
+    """``call()``; a folder without trials or with wrong content: one line, exit status 2."""
+    try:
+        return call()
+    except (FileNotFoundError, ValueError, PathbenchError) as exc:
+        if os.environ.get("HYDRA_FULL_ERROR") == "1":
+            raise
+        print(f"{PROGRAM}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":

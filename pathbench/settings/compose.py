@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf, open_dict
 
 from pathbench.errors import ConfigError, MissingExtraError, PathbenchError
 from pathbench.settings.job import check_job
@@ -38,11 +38,25 @@ def _require_launcher_plugin(overrides: list[str]) -> None:
                                         "hydra-submitit-launcher")
 
 
+def config_dir_argument(argv: list[str]) -> str | None:
+    """The value of Hydra's ``--config-dir``/``-cd`` in ARGV, if any."""
+    for i, arg in enumerate(argv):
+        for flag in ("--config-dir", "-cd"):
+            if arg == flag and i + 1 < len(argv):
+                return argv[i + 1]
+            if arg.startswith(flag + "="):
+                return arg.partition("=")[2]
+    return None
+
+
 def job_configs(config_dir: Path, argv: list[str], config_name: str = CONFIG_NAME,
-                task_name: str = "pathbench") -> Iterator[tuple[DictConfig, int, str]]:
-    """(config, jobs running at once, the job's overrides in a multirun) of every job the
-    Hydra app over ``config_dir`` would run for ARGV; nothing when ARGV runs no job
-    (``--help``, ``--cfg``, ...)."""
+                task_name: str = "pathbench",
+                every_job: bool = False) -> Iterator[tuple[DictConfig, int, str]]:
+    """(config, jobs running at once, the job's overrides in a multirun) of the jobs the
+    Hydra app over ``config_dir`` would run for ARGV: the covering jobs, or with
+    ``every_job`` each job in Hydra's order with its ``hydra.job.num`` (for ``--dry-run``);
+    nothing when ARGV runs no job (``--help``, ``--cfg``, ...). Another sweeper than the
+    basic one gives the base config only (its jobs are its choice)."""
     from hydra._internal.hydra import Hydra
     from hydra._internal.utils import create_config_search_path, get_args_parser
     from hydra.core.global_hydra import GlobalHydra
@@ -74,8 +88,14 @@ def job_configs(config_dir: Path, argv: list[str], config_name: str = CONFIG_NAM
             return
         params = [f"{k}={v}" for k, v in (base.hydra.sweeper.get("params") or {}).items()]
         overrides = OverridesParser.create().parse_overrides(params + list(args.overrides))
-        for job, where in covering_jobs(overrides):
-            yield hydra.config_loader.load_sweep_config(base, job), concurrent, where
+        jobs = all_jobs(overrides) if every_job else covering_jobs(overrides)
+        for num, (job, where) in enumerate(jobs):
+            cfg = hydra.config_loader.load_sweep_config(base, job)
+            if every_job:  # as the launcher sets them
+                with open_dict(cfg):
+                    cfg.hydra.job.num = num
+                    cfg.hydra.mode = RunMode.MULTIRUN
+            yield cfg, concurrent, where
     except (HydraException, OmegaConfBaseException) as exc:
         raise ConfigError(one_line(str(exc))) from exc
     finally:
@@ -99,6 +119,15 @@ def covering_jobs(overrides: list[Any]) -> list[tuple[list[str], str]]:
         jobs += [first[:i] + [option] + first[i + 1:] for option in options[1:]]
     swept = [i for i, v in enumerate(values.values()) if len(v) > 1]
     return [(job, " ".join(job[i] for i in swept)) for job in jobs]
+
+
+def all_jobs(overrides: list[Any]) -> list[tuple[list[str], str]]:
+    """(overrides, the swept ones as text) of every job of the basic sweeper, in its order."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+
+    jobs = BasicSweeper.split_arguments(overrides, None)[0]
+    swept = {o.get_key_element() for o in overrides if o.is_sweep_override()}
+    return [(job, " ".join(o for o in job if o.partition("=")[0] in swept)) for job in jobs]
 
 
 def one_line(message: str) -> str:

@@ -34,27 +34,17 @@ def sweeps_dir() -> Path:
     return packaged if packaged.is_dir() else package.parent / "sweeps"
 
 
-def _config_dir_argument(argv: list[str]) -> str | None:
-    """The value of Hydra's ``--config-dir``/``-cd`` in ARGV, if any."""
-    for i, arg in enumerate(argv):
-        for flag in ("--config-dir", "-cd"):
-            if arg == flag and i + 1 < len(argv):
-                return argv[i + 1]
-            if arg.startswith(flag + "="):
-                return arg.partition("=")[2]
-    return None
-
-
 def expand_arguments(argv: list[str]) -> list[str]:
     """``--export`` becomes ``export.to_conf=true`` and, unless ``export.dir`` is given,
     ``export.dir=DIR/planner`` with DIR the ``--config-dir`` or ./conf here."""
     if "--export" not in argv:
         return list(argv)
+    from pathbench.settings.compose import config_dir_argument
     from pathbench.tune.export import planner_conf_dir
 
     out = ["export.to_conf=true" if a == "--export" else a for a in argv]
     if not any(a.startswith("export.dir=") for a in argv):
-        out.append(f"export.dir={planner_conf_dir(_config_dir_argument(argv))}")
+        out.append(f"export.dir={planner_conf_dir(config_dir_argument(argv))}")
     return out
 
 

@@ -1,0 +1,54 @@
+"""Which numba kernels are compiled and cached already, and the notice of a first run.
+
+Every kernel is ``@njit(cache=True)``: the first run on a machine (or after an upgrade)
+compiles them, which takes far longer than the planning itself; later runs load them from
+numba's cache. ``compile_notice`` says so before the first compile, with an estimate from
+``SECONDS_PER_KERNEL`` (measured by benchmarks/bench_compile.py, docs/benchmarks.md).
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import pkgutil
+from typing import Any
+
+# Wall seconds per kernel compiled, cold cache minus warm cache, on the project's 2-core
+# machine shared with other work (benchmarks/bench_compile.py: pathbench planner=all env=env1
+# runner.trials=1, 44 kernels compiled, cold 289 s, warm 125 s; docs/benchmarks.md).
+SECONDS_PER_KERNEL = 3.7
+
+
+def kernels() -> list[Any]:
+    """Every numba dispatcher defined in pathbench.kernels."""
+    from numba.core.registry import CPUDispatcher
+
+    import pathbench.kernels as package
+
+    out = []
+    for info in pkgutil.iter_modules(package.__path__):
+        module = importlib.import_module(f"{package.__name__}.{info.name}")
+        out += [v for v in vars(module).values()
+                if isinstance(v, CPUDispatcher) and v.__module__ == module.__name__]
+    return out
+
+
+def is_cached(kernel: Any) -> bool:
+    """numba's cache holds a compiled version of ``kernel`` (its index file exists)."""
+    return os.path.exists(kernel._cache._cache_file._index_path)
+
+
+def uncached_kernels() -> list[str]:
+    """Names (module.function) of the kernels numba's cache holds no compiled version of."""
+    return sorted(f"{k.__module__.rsplit('.', 1)[-1]}.{k.__name__}"
+                  for k in kernels() if not is_cached(k))
+
+
+def compile_notice() -> str | None:
+    """``compiling kernels (first run only, about N s) ...`` when some are not cached."""
+    missing = uncached_kernels()
+    if not missing:
+        return None
+    seconds = len(missing) * SECONDS_PER_KERNEL
+    return (f"compiling kernels (first run only, up to about {seconds:.0f} s): "
+            f"{len(missing)} numba kernels are not in the cache yet; later runs load them")
