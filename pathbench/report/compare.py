@@ -63,8 +63,8 @@ def _row(new: pd.DataFrame, old: pd.DataFrame, metric: str) -> dict:
     change = 100 * (mean_new - mean_old) / mean_old if mean_old else math.nan
     low, high = stats.bootstrap_change_ci(x, y, paired=design == PAIRED)
     return {"metric": metric, "unit": METRICS[metric].unit, "design": design,
-            "n_old": int(x.size), "n_new": int(y.size), "mean_old": mean_old, "mean_new": mean_new, "change_%": change,
-            "ci_low_%": low, "ci_high_%": high, "test": test.test, "p": test.p}
+            "n_old": int(x.size), "n_new": int(y.size), "mean_old": mean_old,
+            "mean_new": mean_new, "change_%": change, "ci_low_%": low, "ci_high_%": high, "test": test.test, "p": test.p}
 
 
 def _success(g: pd.DataFrame) -> float:
@@ -90,8 +90,8 @@ def regression_table(new: Sweep, old: Sweep, alpha: float = 0.05,
         row["p_holm"] = adjusted
         row["flag"] = _flag(row, alpha, threshold)
     columns = [*GROUP, "metric", "unit", "design", "n_old", "n_new", "success_old_%",
-               "success_new_%", "mean_old", "mean_new", "change_%", "ci_low_%", "ci_high_%", "test", "p",
-               "p_holm", "flag"]
+               "success_new_%", "mean_old", "mean_new", "change_%", "ci_low_%", "ci_high_%",
+               "test", "p", "p_holm", "flag"]
     formats = {"change_%": "+.2f", "ci_low_%": "+.2f", "ci_high_%": "+.2f", "p": ".3g",
                "p_holm": ".3g", "success_old_%": ".1f", "success_new_%": ".1f",
                "mean_old": ".4g", "mean_new": ".4g"}
