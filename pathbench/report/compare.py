@@ -64,7 +64,8 @@ def _row(new: pd.DataFrame, old: pd.DataFrame, metric: str) -> dict:
     low, high = stats.bootstrap_change_ci(x, y, paired=design == PAIRED)
     return {"metric": metric, "unit": METRICS[metric].unit, "design": design,
             "n_old": int(x.size), "n_new": int(y.size), "mean_old": mean_old,
-            "mean_new": mean_new, "change_%": change, "ci_low_%": low, "ci_high_%": high, "test": test.test, "p": test.p}
+            "mean_new": mean_new, "change_%": change, "ci_low_%": low, "ci_high_%": high,
+            "test": test.test, "p": test.p}
 
 
 def _success(g: pd.DataFrame) -> float:
