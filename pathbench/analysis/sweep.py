@@ -100,7 +100,7 @@ def _attach_maps(sweep: Sweep, manifests: dict[str, dict[str, Any]]) -> None:
     t["height"] = [sweep.maps[k].height if k in sweep.maps else np.nan for k in keys]
 
 
-def _robot_times(row: pd.Series, points: np.ndarray, speed: float) -> tuple[np.ndarray, bool]:
+def robot_times(row: pd.Series, points: np.ndarray, speed: float) -> tuple[np.ndarray, bool]:
     """The travel's vertex times: the recorded ``path_t`` when the trial saved it, else the
     times of constant ``speed`` along the path (False: assumed, waits unknown)."""
     saved = row.get("path_t")
@@ -111,7 +111,7 @@ def _robot_times(row: pd.Series, points: np.ndarray, speed: float) -> tuple[np.n
     return np.concatenate([[0.0], np.cumsum(seg)]) / speed, False
 
 
-def _centres(track: dict[str, Any], ts: np.ndarray) -> np.ndarray:
+def centres_at(track: dict[str, Any], ts: np.ndarray) -> np.ndarray:
     """A track's centres at times ``ts`` (NaN while the obstacle is absent)."""
     t = np.asarray(track["t"], float)
     out = np.full((ts.size, 2), np.nan)
@@ -133,12 +133,12 @@ def obstacle_tracks(sweep: Sweep, row: pd.Series, samples: int = 1000) -> list[d
             or not bool(row.get("measured", row.get("success")))):
         return []
     points = np.column_stack([np.asarray(row["path_x"], float), np.asarray(row["path_y"], float)])
-    times, recorded = _robot_times(row, points, float(world["robot_speed"]))
+    times, recorded = robot_times(row, points, float(world["robot_speed"]))
     ts = np.linspace(0.0, float(times[-1]), samples)
     robot = np.column_stack([np.interp(ts, times, points[:, k]) for k in (0, 1)])
     tracks = []
     for track in world["obstacles"]:
-        centres = _centres(track, ts)
+        centres = centres_at(track, ts)
         gap = np.hypot(*(robot - centres).T) - float(track["radius"])
         i = int(np.nanargmin(gap)) if np.any(np.isfinite(gap)) else None
         tracks.append({

@@ -78,7 +78,7 @@ class Sim:
     iterations: int = 0
     convergence: np.ndarray | None = None
     notes: dict[str, Any] = field(default_factory=lambda: {"local_f": [], "fallbacks": 0,
-                                                           "failed_resolves": 0})
+                                                           "failed_resolves": 0, "replan_log": []})
     local: LocalTally = field(default_factory=LocalTally)
 
     @property
@@ -88,6 +88,15 @@ class Sim:
     def rest_times(self, path: np.ndarray | None = None) -> np.ndarray:
         """Vertex times of ``path`` (default: the rest of the path) followed from now."""
         return timed(self.rest if path is None else path, self.world.robot_speed, self.t)
+
+    def log_replan(self, kind: str, path: np.ndarray, window: np.ndarray | None = None) -> None:
+        """Keep a re-plan for the record (``info.replan_log``, drawn by report/animate.py):
+        when, how (``local`` between P and M, or ``grid``), its path and its window (P, M)."""
+        entry: dict[str, Any] = {"t": round(self.t, 6), "kind": kind,
+                                 "path": np.round(path, 4).tolist()}
+        if window is not None:
+            entry["window"] = np.round(window, 4).tolist()
+        self.notes["replan_log"].append(entry)
 
     def record(self, point: np.ndarray, t: float) -> None:
         if not self.points or np.any(self.points[-1] != point) or self.times[-1] != t:
@@ -211,6 +220,8 @@ def resolve_local(local: LocalPlanner, settings: Settings) -> Resolver:
             out = _splice(sim, settings, problem, res, p, m) if res.free else None
             sim.local.add(res, first_try=attempt == 0, used=out is not None)
             if out is not None:
+                local_path = out[0][p:len(out[0]) - (len(rest) - m - 1)]
+                sim.log_replan("local", local_path, np.array([rest[p], rest[m]]))
                 return out
             if m == len(rest) - 1:
                 break
@@ -258,6 +269,7 @@ def resolve_grid(settings: Settings, verify: bool, now_only: bool) -> Resolver:
             return None
         if verify and sim.first_hit(path, settings.clearance) >= 0:
             return None
+        sim.log_replan("grid", path)
         # a path around where obstacles are now is looked at again next period
         return path, (-math.inf if now_only else math.inf)
 

@@ -24,7 +24,8 @@ EXAMPLES = """examples:
   pathbench-report multirun/2026-01-01/12-00-00             report into SWEEP_DIR/report
   pathbench-report outputs/2026-01-01/12-00-00 --out rep    a single run, report into rep/
   pathbench-report SWEEP --no-figures                       tables only (fast)
-  pathbench-report NEW --against OLD                        what changed: a regression table"""
+  pathbench-report NEW --against OLD                        what changed: a regression table
+  pathbench-report SWEEP --animate planner=hybrid,trial=0   a trial as a GIF (--out X.mp4)"""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -50,7 +51,22 @@ def parser() -> argparse.ArgumentParser:
                    help="with --against: flag changes larger than this many %% (default 5)")
     p.add_argument("--alpha", type=float, default=0.05,
                    help="with --against: flag Holm-adjusted p below this (default 0.05)")
+    p.add_argument("--animate", default=None, metavar="TRIAL",
+                   help="write a GIF (or --out FILE.mp4, with ffmpeg) of the first trial "
+                        "matching TRIAL = KEY=VALUE,... (planner, env, scenario_id, trial): a "
+                        "dynamic travel with its obstacles and re-plans, or a grid search's "
+                        "expansion order")
     return p
+
+
+def animate(args: argparse.Namespace) -> int:
+    """``--animate TRIAL``: the trial's animation, and where it went."""
+    from pathbench.report.animate import animate_trial
+
+    file, frames, row = animate_trial(args.sweep_dir, args.animate, args.out)
+    print(f"animation of {row['planner']} on {row['env']} (scenario {int(row['scenario_id'])}, "
+          f"trial {int(row['trial'])}): {frames} frames -> {file}")
+    return 0
 
 
 def against(args: argparse.Namespace) -> int:
@@ -75,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     if args.against is not None:
         return _reporting(lambda: against(args))
+    if args.animate is not None:
+        return _reporting(lambda: animate(args))
     try:
         sweep = load(args.sweep_dir, with_maps=not args.no_figures, merge=args.merge)
     except (FileNotFoundError, ValueError, PathbenchError) as exc:
