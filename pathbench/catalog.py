@@ -118,11 +118,25 @@ def describe_planner(name: str, user_dir: str | None = None) -> str:
 
 def describe(name: str, user_dir: str | None = None) -> str:
     """A planner (see describe_planner), or an env or experiment config as its file."""
+    from pathbench.errors import UnknownPlannerError
+
     for group in ("env", "experiment"):
         files = config_files(group, user_dir)
         if name in files and name not in config_files("planner", user_dir):
             return f"{group} {name} ({files[name]}):\n\n{files[name].read_text()}"
-    return describe_planner(name, user_dir)
+    try:
+        return describe_planner(name, user_dir)
+    except UnknownPlannerError as exc:
+        raise UnknownPlannerError(f"{exc}; nor is it an env or experiment (pathbench list "
+                                  f"envs, pathbench list experiments)") from None
+
+
+def _arguments(command: str, argv: list[str]) -> argparse.Namespace:
+    """The command's arguments; a ``--config-dir`` that is no folder is a ConfigError."""
+    args = _parser(command).parse_args(argv)
+    if args.config_dir and not Path(args.config_dir).is_dir():
+        raise ConfigError(f"--config-dir = {args.config_dir!r}: no such folder")
+    return args
 
 
 def _parser(command: str) -> argparse.ArgumentParser:
@@ -137,7 +151,7 @@ def _parser(command: str) -> argparse.ArgumentParser:
 
 def list_command(argv: list[str]) -> int:
     """``pathbench list planners|envs|experiments [--config-dir DIR]``."""
-    args = _parser("list").parse_args(argv)
+    args = _arguments("list", argv)
     group = GROUPS[args.what]
     print(list_planners(args.config_dir) if group == "planner"
           else list_configs(group, args.config_dir))
@@ -146,8 +160,6 @@ def list_command(argv: list[str]) -> int:
 
 def describe_command(argv: list[str]) -> int:
     """``pathbench describe NAME [--config-dir DIR]``."""
-    args = _parser("describe").parse_args(argv)
-    if args.config_dir and not Path(args.config_dir).is_dir():
-        raise ConfigError(f"--config-dir = {args.config_dir!r}: no such folder")
+    args = _arguments("describe", argv)
     print(describe(args.name, args.config_dir))
     return 0

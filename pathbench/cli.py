@@ -89,7 +89,8 @@ HELP_EXAMPLES = """\
   pathbench planner=aco env=random runner=quick seed=3 env.params.density=0.3
   pathbench --config-dir ./conf planner=my_tuned       your own configs (./conf/planner/...)
   pathbench --cfg job planner=astar                    show the composed config, run nothing
-  pathbench-report multirun/DATE/TIME                  tables and figures of a sweep"""
+  pathbench-report multirun/DATE/TIME                  tables and figures of a sweep
+  pathbench-report NEW --against OLD                   what changed between two sweeps"""
 
 
 def help_text() -> str:

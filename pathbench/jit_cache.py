@@ -34,8 +34,12 @@ def kernels() -> list[Any]:
 
 
 def is_cached(kernel: Any) -> bool:
-    """numba's cache holds a compiled version of ``kernel`` (its index file exists)."""
-    return os.path.exists(kernel._cache._cache_file._index_path)
+    """numba's cache holds a compiled version of ``kernel`` (its index file exists); True
+    where this numba does not say where its cache is (no notice rather than a wrong one)."""
+    try:
+        return os.path.exists(kernel._cache._cache_file._index_path)
+    except AttributeError:  # numba's cache internals changed
+        return True
 
 
 def uncached_kernels() -> list[str]:
