@@ -42,16 +42,15 @@ def is_cached(kernel: Any) -> bool:
         return True
 
 
-def uncached_kernels() -> list[str]:
-    """Names (module.function) of the kernels numba's cache holds no compiled version of."""
-    return sorted(f"{k.__module__.rsplit('.', 1)[-1]}.{k.__name__}"
-                  for k in kernels() if not is_cached(k))
-
-
 def compile_notice() -> str | None:
-    """``compiling kernels (first run only, about N s) ...`` when some are not cached."""
-    missing = uncached_kernels()
-    if not missing:
+    """``compiling kernels (first run only, up to about N s) ...`` while numba's cache is
+    mostly cold: more kernels uncached than cached (a first run, a fresh NUMBA_CACHE_DIR,
+    an upgrade). Some kernels are never called by the planners one uses (optional steps),
+    so "any uncached" would say it on every run; which ones a run calls is known only as it
+    runs, so the estimate counts every uncached kernel (an upper bound)."""
+    everything = kernels()
+    missing = [k for k in everything if not is_cached(k)]
+    if 2 * len(missing) <= len(everything):
         return None
     seconds = len(missing) * SECONDS_PER_KERNEL
     return (f"compiling kernels (first run only, up to about {seconds:.0f} s): "

@@ -22,6 +22,7 @@ from typing import Any, TextIO
 
 PLAIN_EVERY_S = 10.0  # off a terminal: a line this often
 TTY_EVERY_S = 0.5  # on a terminal: the sweep line's refresh
+POLL_S = 1.0  # off a terminal: how often the sweep's trials files are looked at
 
 
 def duration(seconds: float) -> str:
@@ -42,13 +43,22 @@ def plain_line(label: str, done: int, total: int | None, rate: float) -> str:
 
 
 class PlainProgress:
-    """tqdm's ``update`` / context-manager interface, printing a plain line now and then."""
+    """tqdm's ``update`` / ``close`` / context-manager interface for logs: a plain line every
+    ``every_s`` seconds, from a daemon thread (so lines come while a trial or a compile
+    runs long and nothing finishes), and a last one at ``close``."""
 
     def __init__(self, total: int | None, label: str, file: TextIO, initial: int = 0,
                  every_s: float = PLAIN_EVERY_S):
         self.total, self.label, self.file, self.every_s = total, label, file, every_s
         self.n = self._first = initial
-        self._start = self._last = time.monotonic()
+        self._start = time.monotonic()
+        self._closed = threading.Event()
+        self._ticker = threading.Thread(target=self._tick, name="progress-lines", daemon=True)
+        self._ticker.start()
+
+    def _tick(self) -> None:
+        while not self._closed.wait(self.every_s):
+            self.print()
 
     def rate(self) -> float:
         elapsed = time.monotonic() - self._start
@@ -56,16 +66,15 @@ class PlainProgress:
 
     def update(self, n: int = 1) -> None:
         self.n += n
-        if time.monotonic() - self._last >= self.every_s:
-            self.print()
 
     def print(self) -> None:
-        self._last = time.monotonic()
         print(plain_line(self.label, self.n, self.total, self.rate()), file=self.file,
               flush=True)
 
     def close(self) -> None:
-        if self.n > self._first:
+        if not self._closed.is_set():
+            self._closed.set()
+            self._ticker.join()
             self.print()
 
     def __enter__(self) -> PlainProgress:
@@ -87,7 +96,7 @@ class _Silent:
 
 
 def progress_bar(total: int | None, label: str, file: TextIO = sys.stderr, initial: int = 0,
-                 every_s: float = PLAIN_EVERY_S, leave: bool = False) -> Any:
+                 leave: bool = False, every_s: float = PLAIN_EVERY_S) -> Any:
     """A tqdm bar on a terminal (``leave``: kept when done), else a PlainProgress."""
     if file.isatty():
         from tqdm.auto import tqdm
@@ -168,22 +177,20 @@ class SweepMonitor:
             self._plan = []
 
     def _run(self) -> None:
-        every = TTY_EVERY_S if self.file.isatty() else PLAIN_EVERY_S
+        tty = self.file.isatty()
         first = max(self._counter.count(None), 0)
-        bar = progress_bar(None, "sweep", self.file, initial=first, every_s=every, leave=True)
+        bar = progress_bar(None, "sweep", self.file, initial=first, leave=True)
         while True:
-            stopping = self._stop.wait(every)
+            stopping = self._stop.wait(TTY_EVERY_S if tty else POLL_S)
             self._read_plan()
             if self._plan and bar.total is None:
                 bar.total = sum(j["trials"] for j in self._plan)
             done = self._counter.count(self._plan or None)
             if done > bar.n:
                 bar.update(done - bar.n)
-            elif not stopping and isinstance(bar, PlainProgress):
-                bar.print()  # a plain line also when nothing finished: the run is alive
             if stopping:
                 break
-            if hasattr(bar, "refresh"):
+            if tty:
                 bar.refresh()
         bar.close()
 

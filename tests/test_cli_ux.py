@@ -9,6 +9,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -67,10 +68,13 @@ def test_dry_run_of_a_single_run_and_of_a_bad_setting(tmp_path):
 
 def test_plain_progress_lines_say_done_total_rate_and_eta():
     out = io.StringIO()
-    with PlainProgress(10, "astar@env1", out, every_s=0.0) as bar:
+    with PlainProgress(10, "astar@env1", out, every_s=0.05) as bar:
+        time.sleep(0.3)  # nothing finishes: lines come all the same
         bar.update(4)
-    line = out.getvalue().splitlines()[0]
-    assert re.fullmatch(r"astar@env1: 4/10 trials \(40%\), [0-9.e+]+ trials/s, ETA \S+", line)
+    lines = out.getvalue().splitlines()
+    assert len(lines) >= 3 and lines[0].startswith("astar@env1: 0/10 trials (0%)")
+    assert re.fullmatch(r"astar@env1: 4/10 trials \(40%\), [0-9.e+-]+ trials/s, ETA \S+",
+                        lines[-1])
     assert plain_line("sweep", 5, 20, 0.5) == "sweep: 5/20 trials (25%), 0.5 trials/s, ETA 30s"
     assert plain_line("sweep", 20, 20, 0.5) == "sweep: 20/20 trials (100%), 0.5 trials/s"
     assert "counting" in plain_line("sweep", 3, None, 1.0)
@@ -86,6 +90,17 @@ def test_compile_notice_counts_the_kernels_not_in_an_empty_cache(tmp_path):
     assert int(n) > 20
     assert notice.startswith("compiling kernels (first run only, up to about ")
     assert f": {n} numba kernels are not in the cache yet" in notice
+
+
+def test_no_compile_notice_once_most_kernels_are_cached(monkeypatch):
+    """Kernels of optional steps may never be compiled; they alone do not bring it back."""
+    import pathbench.jit_cache as jc
+
+    few = {id(k) for k in jc.kernels()[: len(jc.kernels()) // 3]}
+    monkeypatch.setattr(jc, "is_cached", lambda k: id(k) not in few)
+    assert jc.compile_notice() is None
+    monkeypatch.setattr(jc, "is_cached", lambda k: id(k) in few)
+    assert jc.compile_notice().startswith("compiling kernels")
 
 
 def test_list_planners_shows_every_registered_planner(tmp_path):
