@@ -158,10 +158,10 @@ def main() -> None:
         sys.exit(0)
     register_plugin_planner_configs()
     argv = expand_arguments([a for a in argv if a != "--dry-run"])
-    jobs = reporting_errors("pathbench", lambda: check_command_line(config_dir(), argv))
-    if "--dry-run" in sys.argv[1:]:
+    if "--dry-run" in sys.argv[1:]:  # composes and checks every job itself
         dry_run(argv)
         sys.exit(0)
+    jobs = reporting_errors("pathbench", lambda: check_command_line(config_dir(), argv))
     if jobs:
         from pathbench.jit_cache import compile_notice
 

@@ -87,17 +87,26 @@ def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> Jo
 
 
 def count_jobs(argv: list[str]) -> list[JobCount]:
-    """Every job ``pathbench ARGV`` would run (ARGV as expanded by cli.expand_arguments)."""
-    from pathbench.errors import ConfigError
-    from pathbench.settings.compose import _BASIC_SWEEPER, job_configs
+    """Every job ``pathbench ARGV`` would run (ARGV as expanded by cli.expand_arguments),
+    each checked as before a run (a bad setting raises its one-line PathbenchError)."""
+    from pathbench.errors import ConfigError, PathbenchError
+    from pathbench.settings import check_job
+    from pathbench.settings.compose import _BASIC_SWEEPER, job_configs, plain
 
     envs: dict[str, Any] = {}
     out = []
-    for num, (cfg, _, where) in enumerate(job_configs(config_dir(), argv, every_job=True)):
+    jobs = job_configs(config_dir(), argv, every_job=True)
+    for num, (cfg, concurrent, where) in enumerate(jobs):
         multirun = str(cfg.hydra.mode) == "RunMode.MULTIRUN"
         if multirun and OmegaConf.select(cfg, "hydra.sweeper._target_") != _BASIC_SWEEPER:
             raise ConfigError(f"--dry-run counts the jobs of Hydra's basic sweeper only; "
                               f"hydra.sweeper is {OmegaConf.select(cfg, 'hydra.sweeper._target_')}")
+        try:  # every job's settings, as check_command_line checks them
+            check_job(plain(cfg), concurrent_jobs=concurrent)
+        except PathbenchError as exc:
+            if not where:
+                raise
+            raise ConfigError(f"in the job {where}: {exc}") from exc
         out.append(count_job(cfg, num, where, envs))
     return out
 
