@@ -14,6 +14,7 @@ from __future__ import annotations
 import importlib
 import sys
 import textwrap
+from collections.abc import Callable
 from pathlib import Path
 
 import hydra
@@ -133,7 +134,7 @@ def _pathbench(cfg: DictConfig) -> None:
         print_summary(out.parent)
 
 
-def subcommand(word: str) -> object:
+def subcommand(word: str) -> Callable[[list[str]], int]:
     """The function SUBCOMMANDS names for ``word``."""
     module, _, function = SUBCOMMANDS[word].partition(":")
     return getattr(importlib.import_module(module), function)
