@@ -197,13 +197,14 @@ def animate_search(sweep: Sweep, row: pd.Series, out: Path,
                       interpolation="nearest", zorder=2)
     path, = ax.plot([], [], color="#e31a1c", linewidth=2.0, zorder=4)
     title = ax.set_title("")
+    found = row.get("path_x") is not None and len(row["path_x"]) > 0  # none: no path found
+    points = _points(row) if found else np.empty((0, 2))
 
     def update(i: int) -> list:
         k = batches[i]
         rank[order[:k, 1], order[:k, 0]] = np.arange(k)
         shown.set_data(rank)
-        if i == len(batches) - 1 and row.get("path_x") is not None:
-            points = _points(row)
+        if i == len(batches) - 1:
             path.set_data(points[:, 0], points[:, 1])
         title.set_text(f"{row['planner']} on {row['env']}: expanded {k}/{len(order)}")
         return [shown, path, title]
