@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import time
 from collections.abc import Callable, Iterable, Mapping
@@ -52,22 +53,26 @@ def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
                   save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
                   label: str = "", run: int = 0, anyangle_max_cells: int = ANYANGLE_MAX_CELLS,
-                  reference_jobs: int = 1) -> list[TrialSpec]:
+                  reference_jobs: int = 1, env: Environment | None = None,
+                  references: bool = True) -> list[TrialSpec]:
     """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
 
     ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
     planner's registered name, so a variant meets the same random streams as the defaults.
     ``run`` is the index of this run in the job manifest's provenance list. The optima come
     from ``optima.query_optima`` (cached; the missing ones on ``reference_jobs`` threads).
+    ``env``: the env ``env_cfg`` builds, if built already; ``references=False`` leaves the
+    optimal lengths NaN (``--dry-run`` counts trials and needs no optimum).
     """
     resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
     if smooth not in ("none", "bspline"):
         raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
-    env = build_environment(env_cfg)
+    env = env if env is not None else build_environment(env_cfg)
     name = planner_cls.name
     keys = [env_key(env_cfg, env, q) for q in env.queries]
     digest = config_id(name, resolved, env_cfg, smooth)
-    refs = query_optima(env.queries, compute_anyangle, anyangle_max_cells, reference_jobs)
+    refs = (query_optima(env.queries, compute_anyangle, anyangle_max_cells, reference_jobs)
+            if references else [(math.nan, math.nan)] * len(env.queries))
     params_json = json.dumps(resolved, sort_keys=True)
     env_json = canonical_json(env_cfg)
     return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json,

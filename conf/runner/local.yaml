@@ -8,7 +8,7 @@ warmup_timeout_s: 600    # limit on a worker's warm-up (env, planner, JIT), outs
 save_paths: true         # keep each path (path_x, path_y) in trials.parquet, for figures
 anyangle_reference: true # compute the exact any-angle optimum (maps up to anyangle_max_cells)
 anyangle_max_cells: 16384 # larger maps get optimal_anyangle NaN, "not computed" (pathbench/optima.py)
-progress: true           # progress bar over trials (shown on a terminal only)
+progress: true           # progress line: the job's (single run) or the sweep's (multirun); plain lines off a terminal
 timing: shared           # shared: jobs run side by side | isolated: timed jobs one at a time, 1 worker (publishable times)
 max_memory_gb: 8         # refuse a job whose memory estimate (maps x workers, trials x records;
                          #   pathbench/settings/memory.py) is above this many GiB

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from pathbench.analysis.sweep import load
@@ -23,7 +24,9 @@ EXAMPLES = """examples:
   pathbench-report multirun/2026-01-01/12-00-00             report into SWEEP_DIR/report
   pathbench-report outputs/2026-01-01/12-00-00 --out rep    a single run, report into rep/
   pathbench-report SWEEP --no-figures                       tables only (fast)
-  pathbench-report SWEEP --html                             also SWEEP/report/index.html"""
+  pathbench-report SWEEP --html                             also SWEEP/report/index.html
+  pathbench-report NEW --against OLD                        what changed: a regression table
+  pathbench-report SWEEP --animate planner=hybrid,trial=0   a trial as a GIF (--out X.mp4)"""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -45,13 +48,55 @@ def parser() -> argparse.ArgumentParser:
                         "tables, the figures and a trial view, self-contained (no server)")
     p.add_argument("--merge", action="store_true",
                    help="report every sweep under SWEEP_DIR together (refused otherwise)")
+    p.add_argument("--against", type=Path, default=None, metavar="OLD",
+                   help="compare SWEEP_DIR with the sweep OLD instead (per env, planner, map "
+                        "and metric; written to --out, default SWEEP_DIR/report/against)")
+    p.add_argument("--threshold", type=float, default=5.0, metavar="PCT",
+                   help="with --against: flag changes larger than this many %% (default 5)")
+    p.add_argument("--alpha", type=float, default=0.05,
+                   help="with --against: flag Holm-adjusted p below this (default 0.05)")
+    p.add_argument("--animate", default=None, metavar="TRIAL",
+                   help="write a GIF (or --out FILE.mp4, with ffmpeg) of the first trial "
+                        "matching TRIAL = KEY=VALUE,... (planner, env, scenario_id, trial): a "
+                        "dynamic travel with its obstacles and re-plans, or a grid search's "
+                        "expansion order")
     return p
+
+
+def animate(args: argparse.Namespace) -> int:
+    """``--animate TRIAL``: the trial's animation, and where it went."""
+    from pathbench.report.animate import animate_trial
+
+    file, frames, row = animate_trial(args.sweep_dir, args.animate, args.out)
+    print(f"animation of {row['planner']} on {row['env']} (scenario {int(row['scenario_id'])}, "
+          f"trial {int(row['trial'])}): {frames} frames -> {file}")
+    return 0
+
+
+def against(args: argparse.Namespace) -> int:
+    """``--against OLD``: the regression table of SWEEP_DIR against OLD, and its flags."""
+    from pathbench.report.compare import flagged_lines, write_comparison
+
+    new = load(args.sweep_dir, with_maps=False, merge=args.merge)
+    old = load(args.against, with_maps=False, merge=args.merge)
+    out = args.out if args.out is not None else args.sweep_dir / "report" / "against"
+    readme, table, notes = write_comparison(new, old, out, str(args.sweep_dir),
+                                            str(args.against), args.alpha, args.threshold)
+    for line in [*notes, *flagged_lines(table)]:
+        print(line)
+    flagged = int((table.frame["flag"] != "").sum())
+    print(f"{flagged} of {len(table.frame)} comparisons flagged -> {readme}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pathbench-report``; exit status 2 when the folder holds no trials or
     pathbench finds its content wrong (one line on stderr)."""
     args = parser().parse_args(argv)
+    if args.against is not None:
+        return _reporting(lambda: against(args))
+    if args.animate is not None:
+        return _reporting(lambda: animate(args))
     try:
         sweep = load(args.sweep_dir, with_maps=not args.no_figures, merge=args.merge)
     except (FileNotFoundError, ValueError, PathbenchError) as exc:
@@ -68,6 +113,17 @@ def main(argv: list[str] | None = None) -> int:
         paper = write_paper_report(sweep, args.paper, with_figures=not args.no_figures)
         print(f"the paper's reproduction -> {paper}")
     return 0
+
+
+def _reporting(call: Callable[[], int]) -> int:
+    """``call()``; a folder without trials or with wrong content: one line, exit status 2."""
+    try:
+        return call()
+    except (FileNotFoundError, ValueError, PathbenchError) as exc:
+        if os.environ.get("HYDRA_FULL_ERROR") == "1":
+            raise
+        print(f"{PROGRAM}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":
