@@ -13,8 +13,16 @@ from hypothesis.extra.numpy import arrays
 import pathbench as pb
 from pathbench.geometry import tidy_path
 from pathbench.kernels.astar import astar_search, astar_workspace_search
-from pathbench.kernels.heap import bits_key, heap_new, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.heap import (
+    bits_key,
+    heap_new,
+    heap_new_bits,
+    heap_pop,
+    heap_push,
+    heap_rows,
+)
 from pathbench.kernels.jps import jps_search, jps_workspace_search
+from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
 from pathbench.planners.grid_search import SearchWorkspace
 
@@ -101,14 +109,54 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
             continue
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         weight = data.draw(st.sampled_from([0.0, 1.0, 2.5]))
-        got = astar_workspace_search(ws.padded, sx, sy, gx, gy, weight, ws.g, ws.parent,
-                                     ws.mark, ws.stamp())
+        got = astar_workspace_search(ws.moves, sx, sy, gx, gy, weight, ws.g, ws.parent,
+                                     ws.mark, ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
         got = jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent,
-                                   ws.mark, ws.stamp())
+                                   ws.mark, ws.heap, ws.stamp())
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
+
+
+@settings(max_examples=100, deadline=None)
+@given(grids)
+def test_move_masks_hold_move_allowed(occ: np.ndarray) -> None:
+    """Bit d of a cell's mask is octile.move_allowed for direction d; blocked cells and the
+    border have no moves."""
+    pad = padded(occ)
+    masks = move_masks(pad)
+    for y in range(pad.shape[0]):
+        for x in range(pad.shape[1]):
+            inside = 0 < y < pad.shape[0] - 1 and 0 < x < pad.shape[1] - 1
+            for d in range(8):
+                allowed = inside and not pad[y, x] and move_allowed(pad, x, y, DX[d], DY[d])
+                assert bool(masks[y, x] >> d & 1) == allowed
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
+    """A heap too small for the search (it continues in its own larger copy) and stamps
+    running past int32 (mark is cleared and they start again) change no result."""
+    occ = data.draw(grids)
+    free = np.argwhere(~occ)
+    if len(free) == 0:
+        return
+    ws = SearchWorkspace(pb.Grid(occ))
+    ws.heap = heap_rows(1)
+    ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
+    for _ in range(6):
+        (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
+        got = astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
+                                     ws.heap, ws.stamp())
+        want = astar_search(occ, sx, sy, gx, gy, 1.0)
+        assert np.array_equal(got[0], want[0]) and got[1] == want[1]
+        got = jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent,
+                                   ws.mark, ws.heap, ws.stamp())
+        want = jps_search(occ, sx, sy, gx, gy)
+        assert np.array_equal(got[0], want[0]) and got[1] == want[1]
+    assert 0 < ws._stamp < 20  # the stamps did wrap
 
 
 def numpy_tidy(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:

@@ -7,8 +7,8 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
-from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
+from pathbench.kernels.heap import bits_key, heap_grow, heap_pop, heap_push, heap_rows
+from pathbench.kernels.octile import COST, DX, DY, move_masks, octile, padded, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
 
@@ -22,33 +22,36 @@ def astar_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int,
     there is none) and the number of expanded nodes. Allocates its arrays; planners reuse
     theirs with ``astar_workspace_search``, which this calls.
     """
-    pad = padded(occ)
-    n = pad.size
-    return astar_workspace_search(pad, sx, sy, gx, gy, weight, np.empty(n), np.empty(n, np.int64),
-                                  np.zeros(n, np.int64), 1)
+    moves = move_masks(padded(occ))
+    n = moves.size
+    return astar_workspace_search(moves, sx, sy, gx, gy, weight, np.empty(n),
+                                  np.empty(n, np.int32), np.zeros(n, np.int32),
+                                  heap_rows(1024), 1)
 
 
 @nb.njit(cache=True)
-def astar_workspace_search(pad: np.ndarray, sx: int, sy: int, gx: int, gy: int, weight: float,
-                           g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                           stamp: int) -> tuple[np.ndarray, int]:
-    """``astar_search`` on ``pad = octile.padded(occ)``, in caller-owned arrays.
+def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int,
+                           weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                           heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
+    """``astar_search`` in caller-owned arrays; ``moves = octile.move_masks(padded(occ))``.
 
-    ``g``, ``parent`` and ``mark`` have ``pad.size`` entries, indexed like ``pad.ravel()``,
-    and keep their contents between searches: ``mark[v] == stamp`` means v was reached in
-    this search (so ``g[v]`` and ``parent[v]`` are valid), ``stamp + 1`` that it is closed,
-    and anything smaller is left from an earlier search. So every entry of ``mark`` must be
-    below ``stamp``: raise the stamp by 2 per search and nothing is cleared between them.
-    Same results as a search in fresh arrays. The heap compares the keys (f, -g) as
-    integers (``heap.bits_key``), which orders them like the floats since f, g >= 0.
+    ``g`` (float64), ``parent`` and ``mark`` (int32) have ``moves.size`` entries, indexed
+    like ``moves.ravel()``, and keep their contents between searches: ``mark[v] == stamp``
+    means v was reached in this search (so ``g[v]`` and ``parent[v]`` are valid),
+    ``stamp + 1`` that it is closed, and anything smaller is left from an earlier search.
+    So every entry of ``mark`` must be below ``stamp``: raise the stamp by 2 per search
+    and nothing is cleared between them. ``heap`` is ``heap.heap_rows`` storage, any
+    capacity (a search that fills it continues in a larger copy of its own). Same results
+    as a search in fresh arrays. The heap compares the keys (f, -g) as integers
+    (``heap.bits_key``), which orders them like the floats since f, g >= 0.
     """
     if not weight >= 0.0:
         raise ValueError("astar: the heuristic weight must be >= 0")
-    wp = pad.shape[1]
-    blocked = pad.reshape(-1)
+    wp = moves.shape[1]
+    legal = moves.reshape(-1)
     offset = DY * wp + DX
     closed = stamp + 1
-    k1, k2, items = heap_new_bits(1024)
+    k1, k2, items = heap[0], heap[1], heap[2]
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
@@ -57,7 +60,8 @@ def astar_workspace_search(pad: np.ndarray, sx: int, sy: int, gx: int, gy: int, 
     size = heap_push(k1, k2, items, 0, bits_key(h0), ~bits_key(0.0), start)
     expansions = 0
     while size > 0:
-        node, _, size = heap_pop(k1, k2, items, size)
+        item, _, size = heap_pop(k1, k2, items, size)
+        node = np.int64(item)
         if mark[node] == closed:
             continue
         mark[node] = closed
@@ -68,12 +72,13 @@ def astar_workspace_search(pad: np.ndarray, sx: int, sy: int, gx: int, gy: int, 
             return cells, expansions
         x, y = node % wp - 1, node // wp - 1
         gn = g[node]
-        if size + 8 > k1.shape[0]:  # room for this node's pushes
+        while size + 8 > k1.shape[0]:  # room for this node's pushes
             k1, k2, items = heap_grow(k1, k2, items)
-        for d in range(8):  # octile.move_allowed: a diagonal needs both side cells free
-            v = node + offset[d]
-            if blocked[v] or (d >= 4 and (blocked[node + DX[d]] or blocked[node + DY[d] * wp])):
+        m = legal[node]
+        for d in range(8):
+            if not (m >> d) & 1:  # octile.move_allowed, precomputed
                 continue
+            v = node + offset[d]
             mv = mark[v]
             if mv == closed:
                 continue
@@ -88,16 +93,16 @@ def astar_workspace_search(pad: np.ndarray, sx: int, sy: int, gx: int, gy: int, 
 
 
 @nb.njit(cache=True)
-def astar_workspace_path(pad: np.ndarray, start: np.ndarray, goal: np.ndarray, weight: float,
-                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                         stamp: int) -> tuple[np.ndarray, int]:
-    """``astar_workspace_search`` between the cells of world points ``start`` and ``goal``
-    (x, y), returned as the world polyline the planners report: start, the cell centres,
-    goal, repeats dropped (``polyline.tidy_polyline``); 0 x 2 if there is no path. One
-    compiled call for what a planner's query needs."""
-    x0, y0, x1, y1 = start[0], start[1], goal[0], goal[1]
-    cells, expansions = astar_workspace_search(pad, math.floor(x0), math.floor(y0), math.floor(x1),
-                                               math.floor(y1), weight, g, parent, mark, stamp)
+def astar_workspace_path(moves: np.ndarray, x0: float, y0: float, x1: float, y1: float,
+                         weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                         heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
+    """``astar_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
+    returned as the world polyline the planners report: start, the cell centres, goal,
+    repeats dropped (``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled
+    call for what a planner's query needs."""
+    cells, expansions = astar_workspace_search(moves, math.floor(x0), math.floor(y0),
+                                               math.floor(x1), math.floor(y1), weight,
+                                               g, parent, mark, heap, stamp)
     if cells.shape[0] == 0:
         return np.empty((0, 2)), expansions
     return tidy_polyline(cells, 0.5, x0, y0, x1, y1), expansions

@@ -37,6 +37,13 @@ def heap_new_bits(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.empty(capacity, key), np.empty(capacity, key), np.empty(capacity, np.int64)
 
 
+@nb.njit(cache=True)
+def heap_rows(capacity: int) -> np.ndarray:
+    """Heap storage with uint64 keys in one array, rows (primary, secondary, items): what a
+    workspace keeps between searches, passed as ``rows[0], rows[1], rows[2]``."""
+    return np.empty((3, capacity), np.uint64)
+
+
 @intrinsic
 def _float_bits(typingctx, x):
     """The IEEE-754 bit pattern of a float64, as a uint64 (an LLVM bitcast)."""

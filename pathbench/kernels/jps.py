@@ -20,11 +20,14 @@ diagonal d) plus the forced ones; the start expands all 8 directions.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.heap import bits_key, heap_grow, heap_pop, heap_push, heap_rows
 from pathbench.kernels.octile import DX, DY, octile, padded, trace_back
+from pathbench.kernels.polyline import tidy_polyline
 
 
 @nb.njit(cache=True, inline="always")
@@ -158,20 +161,20 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     pad = padded(occ)
     n = pad.size
     return jps_workspace_search(pad, jump_table(pad), sx, sy, gx, gy, np.empty(n),
-                                np.empty(n, np.int64), np.zeros(n, np.int64), 1)
+                                np.empty(n, np.int32), np.zeros(n, np.int32), heap_rows(1024), 1)
 
 
 @nb.njit(cache=True)
 def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, gx: int, gy: int,
-                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
                          stamp: int) -> tuple[np.ndarray, int]:
     """``jps_search`` on ``pad = octile.padded(occ)`` and ``table = jump_table(pad)``, in
-    caller-owned arrays of ``pad.size`` entries; ``mark`` and ``stamp`` work as in
-    ``astar.astar_workspace_search``."""
+    caller-owned arrays of ``pad.size`` entries; ``g``, ``parent``, ``mark``, ``heap`` and
+    ``stamp`` work as in ``astar.astar_workspace_search``."""
     wp = pad.shape[1]
     blocked = pad.reshape(-1)
     closed = stamp + 1
-    k1, k2, items = heap_new_bits(1024)
+    k1, k2, items = heap[0], heap[1], heap[2]
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
@@ -179,7 +182,8 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
     size = heap_push(k1, k2, items, 0, bits_key(octile(sx, sy, gx, gy)), ~bits_key(0.0), start)
     expansions = 0
     while size > 0:
-        node, _, size = heap_pop(k1, k2, items, size)
+        item, _, size = heap_pop(k1, k2, items, size)
+        node = np.int64(item)
         if mark[node] == closed:
             continue
         mark[node] = closed
@@ -191,7 +195,7 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
         x, y = node % wp, node // wp
         px = _sign(x - parent[node] % wp)
         py = _sign(y - parent[node] // wp)
-        if size + 8 > k1.shape[0]:  # room for this node's pushes
+        while size + 8 > k1.shape[0]:  # room for this node's pushes
             k1, k2, items = heap_grow(k1, k2, items)
         for d in range(8):
             ex, ey = DX[d], DY[d]
@@ -213,3 +217,19 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
                                  bits_key(cand + octile(jx - 1, jy - 1, gx, gy)),
                                  ~bits_key(cand), jp)
     return np.empty((0, 2), np.int64), expansions
+
+
+@nb.njit(cache=True)
+def jps_workspace_path(pad: np.ndarray, table: np.ndarray, x0: float, y0: float, x1: float,
+                       y1: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+                       heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
+    """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
+    returned as the world polyline the planner reports (start, every cell centre, goal,
+    repeats dropped: ``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled
+    call, as ``astar.astar_workspace_path``."""
+    cells, expansions = jps_workspace_search(pad, table, math.floor(x0), math.floor(y0),
+                                             math.floor(x1), math.floor(y1), g, parent, mark,
+                                             heap, stamp)
+    if cells.shape[0] == 0:
+        return np.empty((0, 2)), expansions
+    return tidy_polyline(cells, 0.5, x0, y0, x1, y1), expansions

@@ -64,3 +64,22 @@ def padded(occ: np.ndarray) -> np.ndarray:
     out = np.ones((h + 2, w + 2), np.bool_)
     out[1:h + 1, 1:w + 1] = occ
     return out
+
+
+@nb.njit(cache=True)
+def move_masks(pad: np.ndarray) -> np.ndarray:
+    """Legal moves of every cell of a padded grid (``padded``), uint8, shaped like ``pad``:
+    bit d is set when the step in direction d (``DX``/``DY``) from that free cell obeys
+    ``move_allowed``; blocked cells (the border too) get 0. One byte read then replaces the
+    up to three occupancy reads of a move test."""
+    hp, wp = pad.shape
+    out = np.zeros((hp, wp), np.uint8)
+    for y in range(1, hp - 1):
+        for x in range(1, wp - 1):
+            if not pad[y, x]:
+                m = 0
+                for d in range(8):
+                    if move_allowed(pad, x, y, DX[d], DY[d]):
+                        m |= 1 << d
+                out[y, x] = m
+    return out

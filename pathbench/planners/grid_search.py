@@ -7,16 +7,21 @@ rule, and the paper's "the path should not collide with the edge of the obstacle
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_workspace_path
+from pathbench.kernels.heap import heap_rows
 from pathbench.kernels.jps import jump_table
-from pathbench.kernels.octile import padded
+from pathbench.kernels.octile import move_masks, padded
 from pathbench.kernels.polyline import tidy_polyline
 from pathbench.planners.base import Planner, PlanResult
 from pathbench.planners.registry import register
+
+W = TypeVar("W")
 
 
 def cells_to_path(cells: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
@@ -26,25 +31,51 @@ def cells_to_path(cells: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.
                          float(goal[1]))
 
 
-class SearchWorkspace:
+class StampedMarks:
+    """``mark``, one int32 per vertex, and the stamps that make it reusable: a search takes
+    a fresh ``stamp()``, above every entry, and writes ``stamp`` (reached) and
+    ``stamp + 1`` (closed); entries left by earlier searches are smaller, so nothing is
+    cleared between searches (see ``astar.astar_workspace_search``)."""
+
+    # a search writes stamp + 1 into int32; past this, mark is cleared and the stamps start
+    # again (once per ~10^9 searches)
+    MAX_STAMP = 2**31 - 2
+
+    def __init__(self, n: int) -> None:
+        self.mark = np.zeros(n, np.int32)
+        self._stamp = -1
+
+    def stamp(self) -> int:
+        """A stamp above every entry of ``mark`` (it grows by 2: open and closed)."""
+        if self._stamp + 2 > self.MAX_STAMP:
+            self.mark.fill(0)
+            self._stamp = -1
+        self._stamp += 2
+        return self._stamp
+
+
+class SearchWorkspace(StampedMarks):
     """The arrays of a grid search on one grid, reused from query to query.
 
-    ``padded`` is the grid's occupancy in a blocked border (``octile.padded``); ``g``,
-    ``parent`` and ``mark`` have one entry per padded cell and are never cleared: each
-    search takes a fresh ``stamp()`` (see ``astar.astar_workspace_search``). JPS also
-    reads ``jumps()``, the grid's straight jump distances, made on first use. Holds a
-    reference to its grid, so a workspace is never matched to another grid that reuses the
-    id of a dead one.
+    ``padded`` is the grid's occupancy in a blocked border (``octile.padded``), ``moves``
+    the legal moves of its cells (``octile.move_masks``); ``g`` (float64), ``parent`` and
+    ``mark`` (int32) have one entry per padded cell and are never cleared (``StampedMarks``).
+    ``heap`` is the open
+    list's storage (``heap.heap_rows``), room for one entry per padded cell; only the part
+    a search uses is ever touched. JPS also reads ``jumps()``, the grid's straight jump
+    distances, made on first use. Holds a reference to its grid, so a workspace is never
+    matched to another grid that reuses the id of a dead one.
     """
 
     def __init__(self, grid: Grid) -> None:
         self.grid = grid
         self.padded = padded(grid.occupancy)
+        self.moves = move_masks(self.padded)
         n = self.padded.size
+        super().__init__(n)
         self.g = np.empty(n)
-        self.parent = np.empty(n, np.int64)
-        self.mark = np.zeros(n, np.int64)
-        self._stamp = -1
+        self.parent = np.empty(n, np.int32)
+        self.heap = heap_rows(n + 8)
         self._jumps: np.ndarray | None = None
 
     def jumps(self) -> np.ndarray:
@@ -53,25 +84,27 @@ class SearchWorkspace:
             self._jumps = jump_table(self.padded)
         return self._jumps
 
-    def stamp(self) -> int:
-        """A stamp above every entry of ``mark`` (it grows by 2: open and closed)."""
-        self._stamp += 2
-        return self._stamp
-
 
 _local = threading.local()
 
 
-def workspace(grid: Grid) -> SearchWorkspace:
-    """This thread's workspace for ``grid`` (one per thread, for the grid used last).
+def thread_workspace(grid: Grid, kind: Callable[[Grid], W]) -> W:
+    """This thread's workspace of type ``kind`` (built as ``kind(grid)``) for ``grid``.
 
-    Per thread, because planners may be shared by threads; for the last grid only, so a
-    run over many maps holds one set of arrays per thread.
+    Per thread, because planners may be shared by threads; for the grid used last only,
+    so a run over many maps holds one set of arrays per thread and kind. A workspace must
+    keep a reference to its grid (``.grid``): it is matched by identity.
     """
-    ws = getattr(_local, "workspace", None)
+    spaces = _local.__dict__.setdefault("spaces", {})
+    ws = spaces.get(kind)
     if ws is None or ws.grid is not grid:
-        ws = _local.workspace = SearchWorkspace(grid)
+        ws = spaces[kind] = kind(grid)
     return ws
+
+
+def workspace(grid: Grid) -> SearchWorkspace:
+    """This thread's ``SearchWorkspace`` for ``grid`` (see ``thread_workspace``)."""
+    return thread_workspace(grid, SearchWorkspace)
 
 
 class _WeightedAStar(Planner):
@@ -82,8 +115,9 @@ class _WeightedAStar(Planner):
     def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
               rng: np.random.Generator | None) -> PlanResult:
         ws = workspace(grid)
-        path, expansions = astar_workspace_path(ws.padded, start, goal, self.weight, ws.g,
-                                                ws.parent, ws.mark, ws.stamp())
+        (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
+        path, expansions = astar_workspace_path(ws.moves, x0, y0, x1, y1, self.weight, ws.g,
+                                                ws.parent, ws.mark, ws.heap, ws.stamp())
         if len(path) == 0:
             return PlanResult.failure(expansions=int(expansions))
         return PlanResult(True, path, expansions=int(expansions))

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from pathbench.grid import Grid
-from pathbench.kernels.jps import jps_workspace_search
+from pathbench.kernels.jps import jps_workspace_path
 from pathbench.planners.base import Planner, PlanResult
-from pathbench.planners.grid_search import cells_to_path, workspace
+from pathbench.planners.grid_search import workspace
 from pathbench.planners.registry import register
 
 
@@ -21,10 +21,10 @@ class JumpPointSearch(Planner):
 
     def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
               rng: np.random.Generator | None) -> PlanResult:
-        (sx, sy), (gx, gy) = grid.cell_of(start), grid.cell_of(goal)
         ws = workspace(grid)
-        cells, expansions = jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g,
-                                                 ws.parent, ws.mark, ws.stamp())
-        if len(cells) == 0:
+        (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
+        path, expansions = jps_workspace_path(ws.padded, ws.jumps(), x0, y0, x1, y1, ws.g,
+                                              ws.parent, ws.mark, ws.heap, ws.stamp())
+        if len(path) == 0:
             return PlanResult.failure(expansions=int(expansions))
-        return PlanResult(True, cells_to_path(cells, start, goal), expansions=int(expansions))
+        return PlanResult(True, path, expansions=int(expansions))
