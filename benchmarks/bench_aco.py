@@ -32,9 +32,11 @@ OPPOSITE = (2, 3, 0, 1, 6, 7, 4, 5)
 DIRECTION = {(int(DX[d]), int(DY[d])): d for d in range(8)}
 
 
-def python_walk(mask, w, tau, eta_beta, alpha, q1, backtrack, start, goal, max_steps, seed, paths):
+def python_walk(mask, w, tau, eta_beta, alpha, q1, backtrack, start, goal, max_steps, seed, paths,
+                workspace_visited=None, tabu=0):
     """``pathbench.kernels.aco.walk_colony`` in plain Python (numpy arrays, numpy's legacy
-    Mersenne Twister, which is numba's generator too)."""
+    Mersenne Twister, which is numba's generator too); tabu lists in fresh arrays, so the
+    workspace's ``visited`` and ``tabu`` are not used."""
     rs = np.random.RandomState(seed)
     offset = [int(DY[d]) * w + int(DX[d]) for d in range(8)]
     n_ants = paths.shape[0]

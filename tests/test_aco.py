@@ -299,7 +299,7 @@ def test_loop_removal_on_a_hand_made_walk(blocked, expected):
     paths[0, :7] = _chain(walk, 4)
     paths[1, :3] = 99  # an ant that did not arrive (n_cells 0) is left alone
     n_cells, lengths = np.array([7, 0]), np.array([6.0, np.inf])
-    remove_loops_colony(legal_moves(occ), 4, paths, n_cells, lengths)
+    remove_loops_colony(legal_moves(occ), 4, paths, n_cells, lengths, np.full(occ.size, -1))
     assert n_cells.tolist() == [len(expected), 0]
     assert paths[0, :n_cells[0]].tolist() == _chain(expected, 4).tolist()
     assert lengths[0] == pytest.approx(chain_length(expected), abs=1e-12)

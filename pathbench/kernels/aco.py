@@ -23,12 +23,13 @@ STEP_LIMIT = 3   # ran out of steps (a safety net; tabu bounds a walk by 2 * fre
 
 
 @nb.njit(cache=True)
-def heuristic_power(occ: np.ndarray, gx: int, gy: int, beta: float) -> np.ndarray:
-    """eta^beta per cell (flat, H * W), eta = 1 / d with d the Euclidean distance between the
-    cell's centre and the goal cell's centre. d is floored at 0.5, so the goal cell itself
-    has eta = 2, more than any other cell (d >= 1 there)."""
+def heuristic_power(occ: np.ndarray, gx: int, gy: int, beta: float,
+                    out: np.ndarray) -> np.ndarray:
+    """eta^beta per cell written to ``out`` (flat, H * W) and returned, eta = 1 / d with d
+    the Euclidean distance between the cell's centre and the goal cell's centre. d is
+    floored at 0.5, so the goal cell itself has eta = 2, more than any other cell (d >= 1
+    there)."""
     h, w = occ.shape
-    out = np.empty(h * w)
     for y in range(h):
         for x in range(w):
             d = max(math.hypot(x - gx, y - gy), 0.5)
@@ -68,7 +69,7 @@ def _roulette(weight: np.ndarray, n: int, total: float, u: float) -> int:
 @nb.njit(cache=True)
 def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
                 alpha: float, q1: float, backtrack: bool, start: int, goal: int,
-                max_steps: int, seed: int, paths: np.ndarray
+                max_steps: int, seed: int, paths: np.ndarray, visited: np.ndarray, tabu: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """Walk ``paths.shape[0]`` ants from cell ``start`` towards cell ``goal``, one after another.
 
@@ -79,6 +80,10 @@ def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
     allowed move is stuck: with ``backtrack`` it steps back to the previous cell of its
     path (the dead end stays tabu), otherwise it dies. Every ant stops after ``max_steps``.
 
+    The tabu lists live in ``visited`` (one int64 per cell, every entry <= ``tabu``):
+    ``visited[c] == tabu + k + 1`` means cell c is on ant k's list, so the caller reuses
+    the array by raising ``tabu`` by the number of ants after each call, never clearing it.
+
     Random numbers come from numba's generator, seeded here from ``seed``: the walk is a
     pure function of its arguments. Writes ant k's path (cell indices, start first) to
     ``paths[k, :n_cells[k]]``. Returns (outcome code per ant, n_cells (0 unless the ant
@@ -88,7 +93,6 @@ def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
     np.random.seed(seed)
     n_ants = paths.shape[0]
     offset = DY * w + DX
-    visited = np.zeros(mask.shape[0], np.int64)  # visited[c] == ant + 1: c is on ant's tabu list
     outcome = np.empty(n_ants, np.int64)
     n_cells = np.zeros(n_ants, np.int64)
     lengths = np.full(n_ants, np.inf)
@@ -98,7 +102,8 @@ def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
     steps = 0
     for ant in range(n_ants):
         cur = start
-        visited[cur] = ant + 1
+        mine = tabu + ant + 1  # visited[c] == mine: c is on this ant's tabu list
+        visited[cur] = mine
         paths[ant, 0] = cur
         top = 1
         state = REACHED if cur == goal else WALKING
@@ -111,7 +116,7 @@ def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
             for d in range(8):
                 if mask[cur] >> d & 1:
                     nxt = cur + offset[d]
-                    if visited[nxt] != ant + 1:
+                    if visited[nxt] != mine:
                         t = tau[cur, d] if alpha == 1.0 else tau[cur, d] ** alpha
                         moves[n] = d
                         weight[n] = t * eta_beta[nxt]
@@ -132,7 +137,7 @@ def walk_colony(mask: np.ndarray, w: int, tau: np.ndarray, eta_beta: np.ndarray,
             else:
                 i = _roulette(weight, n, total, np.random.random())
             cur += offset[moves[i]]
-            visited[cur] = ant + 1
+            visited[cur] = mine
             paths[ant, top] = cur
             top += 1
             if cur == goal:

@@ -51,10 +51,10 @@ def remove_loops(mask: np.ndarray, w: int, path: np.ndarray, n: int,
 
 @nb.njit(cache=True)
 def remove_loops_colony(mask: np.ndarray, w: int, paths: np.ndarray, n_cells: np.ndarray,
-                        lengths: np.ndarray) -> None:
+                        lengths: np.ndarray, position: np.ndarray) -> None:
     """``remove_loops`` on every ant that reached the goal (``n_cells[k] > 0``), in place,
-    with ``n_cells`` and ``lengths`` (grid length between cell centres) updated to match."""
-    position = np.full(mask.shape[0], -1, np.int64)
+    with ``n_cells`` and ``lengths`` (grid length between cell centres) updated to match.
+    ``position`` is ``remove_loops``'s scratch (one int64 per cell, all -1, and left so)."""
     keep = np.empty(paths.shape[1], np.int64)
     for k in range(paths.shape[0]):
         if n_cells[k] > 0:

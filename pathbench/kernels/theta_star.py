@@ -32,7 +32,7 @@ def _dist(px: np.ndarray, py: np.ndarray, a: int, b: int) -> float:
 
 @nb.njit(cache=True)
 def _best_closed_neighbour(occ: np.ndarray, px: np.ndarray, py: np.ndarray, g: np.ndarray,
-                           closed: np.ndarray, s: int, goal_cell: int) -> int:
+                           mark: np.ndarray, closed: int, s: int, goal_cell: int) -> int:
     """Lazy Theta*'s fallback parent of ``s``: the closed grid neighbour minimising g + c."""
     h, w = occ.shape
     n = h * w
@@ -43,7 +43,7 @@ def _best_closed_neighbour(occ: np.ndarray, px: np.ndarray, py: np.ndarray, g: n
     for d in range(8):
         if move_allowed(occ, x, y, DX[d], DY[d]):
             t = (y + DY[d]) * w + x + DX[d]
-            if closed[t] and g[t] + _dist(px, py, t, s) < best_g:
+            if mark[t] == closed and g[t] + _dist(px, py, t, s) < best_g:
                 best, best_g = t, g[t] + _dist(px, py, t, s)
     return best
 
@@ -65,6 +65,18 @@ def _trace(px: np.ndarray, py: np.ndarray, parent: np.ndarray, goal: int) -> np.
 
 
 @nb.njit(cache=True)
+def vertex_points(h: int, w: int) -> tuple[np.ndarray, np.ndarray]:
+    """x and y of the search's vertices on an h x w grid: the cell centres, then two slots
+    (``ROOT = n``, ``GOAL = n + 1``) that each search fills with its query points."""
+    n = h * w
+    px = np.empty(n + 2)
+    py = np.empty(n + 2)
+    for c in range(n):
+        px[c], py[c] = c % w + 0.5, c // w + 0.5
+    return px, py
+
+
+@nb.njit(cache=True)
 def theta_star_search(occ: np.ndarray, sx: float, sy: float, gx: float, gy: float,
                       lazy: bool) -> tuple[np.ndarray, int]:
     """Any-angle search from world point (sx, sy) to (gx, gy); Euclidean heuristic.
@@ -73,38 +85,52 @@ def theta_star_search(occ: np.ndarray, sx: float, sy: float, gx: float, gy: floa
     Lazy Theta* (assumed when generated, checked once when the vertex is expanded, with the
     best closed neighbour as the fallback parent). Ties on f go to the larger g. Returns
     (path vertices k x 2 from start point to goal point; empty if none) and the number of
-    expanded vertices.
+    expanded vertices. Allocates its arrays; planners reuse theirs with
+    ``theta_star_workspace_search``, which this calls.
     """
+    h, w = occ.shape
+    px, py = vertex_points(h, w)
+    n = px.size
+    return theta_star_workspace_search(occ, sx, sy, gx, gy, lazy, px, py, np.empty(n),
+                                       np.empty(n, np.int32), np.zeros(n, np.int32), 1)
+
+
+@nb.njit(cache=True)
+def theta_star_workspace_search(occ: np.ndarray, sx: float, sy: float, gx: float, gy: float,
+                                lazy: bool, px: np.ndarray, py: np.ndarray, g: np.ndarray,
+                                parent: np.ndarray, mark: np.ndarray,
+                                stamp: int) -> tuple[np.ndarray, int]:
+    """``theta_star_search`` in caller-owned arrays of h * w + 2 entries, kept between
+    searches: ``px, py = vertex_points(h, w)`` (the search writes its query points into the
+    last two), ``g`` (float64), ``parent`` and ``mark`` (int32). ``mark[v] == stamp``: v
+    was reached in this search (``g[v]``, ``parent[v]`` valid), ``stamp + 1``: closed;
+    every entry must be below ``stamp`` (as in ``astar.astar_workspace_search``). Same
+    results as a search in fresh arrays."""
     h, w = occ.shape
     n = h * w
     root, goal = n, n + 1
     if not (point_free(occ, sx, sy) and point_free(occ, gx, gy)):
         return np.empty((0, 2)), 0
-    px = np.empty(n + 2)
-    py = np.empty(n + 2)
-    for c in range(n):
-        px[c], py[c] = c % w + 0.5, c // w + 0.5
     px[root], py[root], px[goal], py[goal] = sx, sy, gx, gy
     start_cell = int(math.floor(sy)) * w + int(math.floor(sx))
     goal_cell = int(math.floor(gy)) * w + int(math.floor(gx))
 
-    g = np.full(n + 2, np.inf)
-    parent = np.full(n + 2, -1, np.int64)
-    closed = np.zeros(n + 2, np.bool_)
-    g[root], parent[root], closed[root] = 0.0, root, True
+    closed = stamp + 1
+    g[root], parent[root], mark[root] = 0.0, root, closed
     g[start_cell], parent[start_cell] = _dist(px, py, root, start_cell), root
+    mark[start_cell] = stamp
     k1, k2, items = heap_new(1024)
     size = heap_push(k1, k2, items, 0, g[start_cell] + _dist(px, py, start_cell, goal),
                      -g[start_cell], start_cell)
     expansions = 0
     while size > 0:
         s, _, size = heap_pop(k1, k2, items, size)
-        if closed[s]:
+        if mark[s] == closed:
             continue
         if lazy and not _sees(occ, px, py, parent[s], s):
-            parent[s] = _best_closed_neighbour(occ, px, py, g, closed, s, goal_cell)
+            parent[s] = _best_closed_neighbour(occ, px, py, g, mark, closed, s, goal_cell)
             g[s] = g[parent[s]] + _dist(px, py, parent[s], s)
-        closed[s] = True
+        mark[s] = closed
         expansions += 1
         if s == goal:
             return _trace(px, py, parent, goal), expansions
@@ -118,7 +144,7 @@ def theta_star_search(occ: np.ndarray, sx: float, sy: float, gx: float, gy: floa
                 t = goal
             else:
                 continue
-            if closed[t]:
+            if mark[t] == closed:
                 continue
             p = parent[s]
             if lazy or _sees(occ, px, py, p, t):  # path 2: straight from the parent
@@ -126,8 +152,8 @@ def theta_star_search(occ: np.ndarray, sx: float, sy: float, gx: float, gy: floa
             else:  # path 1: through s
                 p = s
                 cand = g[s] + _dist(px, py, s, t)
-            if cand < g[t]:
-                g[t], parent[t] = cand, p
+            if mark[t] != stamp or cand < g[t]:  # not reached yet: g[t] is infinite
+                g[t], parent[t], mark[t] = cand, p, stamp
                 if size == k1.shape[0]:
                     k1, k2, items = heap_grow(k1, k2, items)
                 size = heap_push(k1, k2, items, size, cand + _dist(px, py, t, goal), -cand, t)

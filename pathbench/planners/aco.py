@@ -27,7 +27,7 @@ from pathbench.kernels.aco_loops import remove_loops_colony
 from pathbench.kernels.aco_pheromone import set_on_path, update_pheromone
 from pathbench.kernels.aco_shortcut import string_pull
 from pathbench.planners.base import Planner, PlanResult
-from pathbench.planners.grid_search import cells_to_path
+from pathbench.planners.grid_search import cells_to_path, thread_workspace
 from pathbench.planners.params import Param
 from pathbench.planners.registry import make, register
 
@@ -78,6 +78,33 @@ _ANT_SYSTEM = {name: p.default for name, p in IMPROVEMENT_PARAMS.items()} | {
     "seed_pheromone": False, "random_selection": False, "reward_penalty": False}
 
 
+class ColonyWorkspace:
+    """The per-cell arrays of the ant colony on one grid, reused from trial to trial (one
+    per grid and thread, as ``grid_search.SearchWorkspace``): the legal move masks and the
+    free cell count (the grid's own), buffers for tau and eta^beta (refilled by each
+    trial), the tabu lists (``visited``, reused by raising ``tabu``: see
+    ``kernels.aco.walk_colony``), loop removal's scratch and the ants' path rows."""
+
+    def __init__(self, grid: Grid) -> None:
+        self.grid = grid
+        occ = grid.occupancy
+        n = occ.size
+        self.mask = legal_moves(occ)
+        self.n_free = int(np.count_nonzero(~occ))
+        self.tau = np.empty((n, 8))
+        self.eta_beta = np.empty(n)
+        self.visited = np.zeros(n, np.int64)
+        self.tabu = 0
+        self.position = np.full(n, -1, np.int64)
+        self._paths = np.empty((0, self.n_free), np.int64)
+
+    def paths(self, n_ants: int) -> np.ndarray:
+        """Room for ``n_ants`` paths of up to every free cell (kept for the next trial)."""
+        if self._paths.shape[0] < n_ants:
+            self._paths = np.empty((n_ants, self.n_free), np.int64)
+        return self._paths[:n_ants]
+
+
 def _cells(path: np.ndarray) -> tuple[tuple[int, int], ...]:
     """The chain of cells a grid planner's polyline visits (start and goal points included)."""
     cells = [tuple(int(v) for v in np.floor(p)) for p in path]
@@ -126,15 +153,16 @@ class _AntColony(Planner):
         n_iter = p["n_iterations"]
         info: dict[str, Any] = {"seed_fallback": None, "seed_expansions": 0}
         directed = p["pheromone"] == "directed"
-        tau = np.full((grid.height * w, 8), p["C"])
+        ws = thread_workspace(grid, ColonyWorkspace)
+        tau = ws.tau
+        tau.fill(p["C"])
         if p["seed_pheromone"] and not _seed(tau, grid, start, goal, p["k"] * p["C"],
                                              directed, info):
             return PlanResult.failure(expansions=info["seed_expansions"], **info)
 
-        eta_beta = heuristic_power(occ, gx, gy, p["beta"])
-        mask = legal_moves(occ)
-        n_free = int(np.count_nonzero(~occ))
-        paths = np.empty((p["n_ants"], n_free), dtype=np.int64)
+        eta_beta = heuristic_power(occ, gx, gy, p["beta"], ws.eta_beta)
+        mask, n_free = ws.mask, ws.n_free
+        paths = ws.paths(p["n_ants"])
         q1 = p["q1"] if p["random_selection"] else 0.0
         backtrack = p["stuck"] == "backtrack"
         # grid lengths run between cell centres; the reported path adds the two end pieces
@@ -148,9 +176,11 @@ class _AntColony(Planner):
         for t in range(1, n_iter + 1):
             outcome, n_cells, lengths, stuck, n_steps = walk_colony(
                 mask, w, tau, eta_beta, p["alpha"], q1, backtrack, sy * w + sx, gy * w + gx,
-                MAX_STEPS_PER_FREE_CELL * n_free, int(rng.integers(2**32)), paths)
+                MAX_STEPS_PER_FREE_CELL * n_free, int(rng.integers(2**32)), paths, ws.visited,
+                ws.tabu)
+            ws.tabu += len(paths)
             if p["loop_removal"]:
-                remove_loops_colony(mask, w, paths, n_cells, lengths)
+                remove_loops_colony(mask, w, paths, n_cells, lengths, ws.position)
             steps += int(n_steps)
             stuck_events += int(stuck.sum())
             stuck_ants += int(np.count_nonzero(stuck))

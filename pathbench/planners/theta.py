@@ -11,9 +11,24 @@ import numpy as np
 
 from pathbench.geometry import tidy_path
 from pathbench.grid import Grid
-from pathbench.kernels.theta_star import theta_star_search
+from pathbench.kernels.theta_star import theta_star_workspace_search, vertex_points
 from pathbench.planners.base import Planner, PlanResult
+from pathbench.planners.grid_search import StampedMarks, thread_workspace
 from pathbench.planners.registry import register
+
+
+class AnyAngleWorkspace(StampedMarks):
+    """The arrays of Theta* and Lazy Theta* on one grid, reused from query to query (as
+    ``grid_search.SearchWorkspace``): the vertex points, ``g``, ``parent`` and ``mark``,
+    h * w + 2 entries each (see ``theta_star.theta_star_workspace_search``)."""
+
+    def __init__(self, grid: Grid) -> None:
+        self.grid = grid
+        self.px, self.py = vertex_points(grid.height, grid.width)
+        n = self.px.size
+        super().__init__(n)
+        self.g = np.empty(n)
+        self.parent = np.empty(n, np.int32)
 
 
 class _ThetaBase(Planner):
@@ -24,8 +39,11 @@ class _ThetaBase(Planner):
 
     def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
               rng: np.random.Generator) -> PlanResult:
-        vertices, expansions = theta_star_search(grid.occupancy, float(start[0]), float(start[1]),
-                                                 float(goal[0]), float(goal[1]), self.lazy)
+        ws = thread_workspace(grid, AnyAngleWorkspace)
+        (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
+        vertices, expansions = theta_star_workspace_search(grid.occupancy, x0, y0, x1, y1,
+                                                           self.lazy, ws.px, ws.py, ws.g,
+                                                           ws.parent, ws.mark, ws.stamp())
         if len(vertices) == 0:
             return PlanResult.failure(expansions=int(expansions))
         return PlanResult(True, tidy_path(vertices, start, goal), expansions=int(expansions))
