@@ -1,27 +1,49 @@
-"""JPS against A* on the shared MovingAI maps: kernel times, A*'s expansions per second,
-and optionally the JPS kernel of an earlier git revision, all measured in one process.
+"""A* and JPS on the shared MovingAI maps and a 1024^2 map: A*'s expansions per second, JPS
+against A* (kernels and the public plan()), and optionally both kernels of an earlier git
+revision, all measured side by side in one process.
 
-On demand, not part of the tests (results: docs/benchmarks.md, "Grid search").
+On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
-length; each kernel runs ``--repeats`` times per query in the per-grid workspace plan()
-reuses, the median counts; the table shows medians over the queries. JPS paths are
-checked against A*'s length (1e-9), and against the earlier JPS's cells and expansions.
+length. Every query runs ``--repeats`` rounds; a round times each contender once, in an
+order shuffled per round (seeded), with ``time.perf_counter`` and the garbage collector
+off; a contender's time on a query is the median of its rounds. The table shows medians
+over the queries.
 
-    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before 3db4dc2]
-        [--scenarios 20] [--repeats 5]
+    kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
+                    per-grid workspace plan() reuses (SearchWorkspace)
+    plan()          pb.make("astar" / "jps").plan(grid, start, goal): query checks, search,
+                    path building, validation and length
+    before          (with --before REV) the two kernels as of REV, loaded from git, in
+                    arrays of their own; they must give the same cells and expansions
+
+"A* M exp/s" is A*'s expanded nodes (closed-list insertions; the count the kernel returns)
+divided by the kernel's median time, per query, then the median over queries; "total"
+divides all expansions by all the median times (long queries weigh more). JPS paths are
+checked against A*'s length (1e-9).
+
+``den520d-x4`` is den520d with every cell a 4 x 4 block (1028 x 1024): each query of the
+den520d file, start in the top-left cell of its block and goal in the bottom-right one.
+
+    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before c9ed1c3]
+        [--scenarios 20] [--repeats 7]
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
+import gc
 import importlib.util
+import os
+import random
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from functools import partial
+from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
@@ -37,78 +59,160 @@ MAPS = {"den520d": "den520d.map.scen", "arena": "arena.map.scen",
         "warehouse-10-20-10-2-1": "warehouse-10-20-10-2-1-random-1.scen",
         "random-64-64-20": "random-64-64-20-random-1.scen",
         "room-32-32-4": "room-32-32-4-random-1.scen"}
+SCALED = {"den520d-x4": ("den520d", 4)}
+Query = tuple[int, int, int, int]
 
 
-def load_before(rev: str):
-    """pathbench/kernels/jps.py as of git revision ``rev``, imported as a separate module."""
-    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/jps.py"],
+def load_before(rev: str, name: str) -> ModuleType:
+    """pathbench/kernels/NAME.py as of git revision ``rev``, imported as a separate module."""
+    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/{name}.py"],
                          check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp()) / "jps_before.py"
+    path = Path(tempfile.mkdtemp()) / f"{name}_before.py"
     path.write_text(src)
-    spec = importlib.util.spec_from_file_location("jps_before", path)
+    spec = importlib.util.spec_from_file_location(f"{name}_before", path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules["jps_before"] = module
+    sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     return module
 
 
-def timed(call, repeats: int):
-    """(median seconds, last result) of ``repeats`` calls."""
-    seconds = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = call()
-        seconds.append(time.perf_counter() - t0)
-    return statistics.median(seconds), out
+def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:
+    """``n`` scenarios evenly spread over the file sorted by optimal length."""
+    ordered = sorted(scenarios, key=lambda s: (s.optimal_length, s.index))
+    n = min(n, len(ordered))
+    return [ordered[int((i + 0.5) * len(ordered) / n)] for i in range(n)]
+
+
+def load_case(name: str, n: int) -> tuple[pb.Grid, list[Query]]:
+    """A map and ``n`` of its queries (cells sx, sy, gx, gy); scaled maps as above."""
+    base, k = SCALED.get(name, (name, 1))
+    grid = pb.load_map(DATA / f"{base}.map")
+    queries = [(*s.start_cell, *s.goal_cell)
+               for s in pick(pb.load_scenarios(DATA / MAPS[base], grid), n)]
+    if k == 1:
+        return grid, queries
+    occ = np.kron(grid.occupancy, np.ones((k, k), bool))
+    return (pb.Grid(occ, id=name),
+            [(k * sx, k * sy, k * gx + k - 1, k * gy + k - 1) for sx, sy, gx, gy in queries])
 
 
 def length(cells: np.ndarray) -> float:
-    return float(np.sum(np.hypot(*np.diff(cells.astype(float), axis=0).T)))
+    return float(np.sum(np.hypot(*np.diff(np.asarray(cells, float), axis=0).T)))
 
 
-def query(grid: pb.Grid, ws: SearchWorkspace, sc: pb.Scenario, old, repeats: int) -> tuple:
-    """(A* s, JPS s, earlier JPS s or nan, A* expansions per s) on one scenario; checks paths."""
-    (sx, sy), (gx, gy) = sc.start_cell, sc.goal_cell
-    ta, ra = timed(lambda: astar_workspace_search(ws.padded, sx, sy, gx, gy, 1.0, ws.g,
-                                                  ws.parent, ws.mark, ws.stamp()), repeats)
-    tj, rj = timed(lambda: jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g,
-                                                ws.parent, ws.mark, ws.stamp()), repeats)
-    assert abs(length(ra[0]) - length(rj[0])) < 1e-9, sc.index
-    tb = float("nan")
+def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[str, Callable]:
+    """name -> call(sx, sy, gx, gy)."""
+    astar, jps = pb.make("astar"), pb.make("jps")
+    out = {
+        "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
+            ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
+        "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
+            ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent, ws.mark, ws.heap,
+            ws.stamp()),
+        "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
+                                                          (gx + 0.5, gy + 0.5)),
+        "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),
+                                                      (gx + 0.5, gy + 0.5)),
+    }
     if old is not None:
-        tb, rb = timed(lambda: old.jps_workspace_search(grid.occupancy, sx, sy, gx, gy, ws.g,
-                                                        ws.parent, ws.mark, ws.stamp()), repeats)
-        assert np.array_equal(rb[0], rj[0]) and rb[1] == rj[1], sc.index
-    return ta, tj, tb, ra[1] / ta
+        old_astar, old_jps = old
+        n = ws.padded.size
+        g, parent, mark = np.empty(n), np.empty(n, np.int64), np.zeros(n, np.int64)
+        stamp = [-1]
+
+        def next_stamp() -> int:
+            stamp[0] += 2
+            return stamp[0]
+
+        out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
+            ws.padded, sx, sy, gx, gy, 1.0, g, parent, mark, next_stamp())
+        out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, next_stamp())
+    return out
+
+
+def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None) -> dict:
+    """Per contender, the median seconds per query; A*'s expansions; checks the paths."""
+    ws = SearchWorkspace(grid)
+    ws.jumps()
+    calls = contenders(grid, ws, old)
+    order = random.Random(0)
+    times: dict[str, list[float]] = {k: [] for k in calls}
+    expansions = []
+    for q in queries:
+        results = {k: c(*q) for k, c in calls.items()}  # untimed: compile, warm caches
+        a, j = results["A* kernel"], results["JPS kernel"]
+        assert abs(length(a[0]) - length(j[0])) < 1e-9, q
+        assert abs(results["astar plan()"].length - length(a[0])) < 1e-9, q
+        assert abs(results["jps plan()"].length - length(a[0])) < 1e-9, q
+        for name in ("A*", "JPS"):
+            if f"{name} kernel before" in results:
+                new, was = results[f"{name} kernel"], results[f"{name} kernel before"]
+                assert np.array_equal(new[0], was[0]) and new[1] == was[1], (name, q)
+        expansions.append(int(a[1]))
+        rounds: dict[str, list[float]] = {k: [] for k in calls}
+        gc.collect()
+        gc.disable()
+        try:
+            for _ in range(repeats):
+                for k in order.sample(list(calls), len(calls)):
+                    t0 = time.perf_counter()
+                    calls[k](*q)
+                    rounds[k].append(time.perf_counter() - t0)
+        finally:
+            gc.enable()
+        for k in calls:
+            times[k].append(statistics.median(rounds[k]))
+    table_s = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        jump_table(ws.padded)
+        table_s.append(time.perf_counter() - t0)
+    return {"times": times, "expansions": expansions, "table": statistics.median(table_s)}
+
+
+def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
+    t = {k: np.array(v) for k, v in m["times"].items()}
+    med = {k: statistics.median(v) for k, v in t.items()}
+    e = np.array(m["expansions"], float)
+    rate = statistics.median(e / t["A* kernel"]) / 1e6
+    total = e.sum() / t["A* kernel"].sum() / 1e6
+    cells = [f"{name} ({grid.width}x{grid.height})", f"{len(e)}", f"{statistics.median(e):.0f}",
+             f"{1e3 * med['A* kernel']:.3f}", f"{rate:.1f} / {total:.1f}"]
+    if old:
+        b = t["A* kernel before"]
+        cells.append(f"{statistics.median(e / b) / 1e6:.1f} / {e.sum() / b.sum() / 1e6:.1f}")
+        cells.append(f"{1e3 * med['JPS kernel before']:.3f}")
+    cells += [f"{1e3 * med['JPS kernel']:.3f}", f"{med['A* kernel'] / med['JPS kernel']:.1f}",
+              f"{1e3 * med['astar plan()']:.3f}", f"{1e3 * med['jps plan()']:.3f}",
+              f"{med['astar plan()'] / med['jps plan()']:.1f}", f"{1e3 * m['table']:.2f}"]
+    return "| " + " | ".join(cells) + " |"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--before", help="git revision whose JPS kernel to time alongside")
+    ap.add_argument("--before", help="git revision whose A* and JPS kernels to time alongside")
     ap.add_argument("--scenarios", type=int, default=20)
-    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
     args = ap.parse_args()
-    old = load_before(args.before) if args.before else None
-    print("| map | queries | A* ms | A* M expansions/s | JPS before ms | JPS ms | "
-          "JPS before/after | JPS x A* time | jump table ms |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for name, scen in MAPS.items():
-        grid = pb.load_map(DATA / f"{name}.map")
-        ordered = sorted(pb.load_scenarios(DATA / scen, grid),
-                         key=lambda s: (s.optimal_length, s.index))
-        n = min(args.scenarios, len(ordered))
-        queries = [ordered[int((i + 0.5) * len(ordered) / n)] for i in range(n)]
-        ws = SearchWorkspace(grid)
-        ws.jumps()  # compile and build once; then time a rebuild
-        table_s, _ = timed(partial(jump_table, ws.padded), args.repeats)
-        rows = [query(grid, ws, sc, old, args.repeats) for sc in queries]
-        a_s, j_s, b_s, rate = (list(col) for col in zip(*rows, strict=True))
-        ma, mj = statistics.median(a_s), statistics.median(j_s)
-        mb = statistics.median(b_s) if old is not None else float("nan")
-        print(f"| {name} | {n} | {1e3 * ma:.3f} | {statistics.median(rate) / 1e6:.1f} | "
-              f"{1e3 * mb:.3f} | {1e3 * mj:.3f} | {mb / mj:.2f} | {mj / ma:.2f} | "
-              f"{1e3 * table_s:.2f} |", flush=True)
+    old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
+        if args.before else None
+    print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
+          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds")
+    head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
+    if old:
+        head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
+    head += ["JPS kernel ms", "JPS kernel speed-up over A*", "astar plan() ms",
+             "jps plan() ms", "jps plan() speed-up", "jump table ms (once per grid)"]
+    print("| " + " | ".join(head) + " |")
+    print("|---|" + "---:|" * (len(head) - 1))
+    for name in args.maps:
+        grid, queries = load_case(name, args.scenarios)
+        print(row(name, grid, measure(grid, queries, args.repeats, old), old is not None),
+              flush=True)
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":
