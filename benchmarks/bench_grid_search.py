@@ -15,8 +15,8 @@ What is timed (time.perf_counter, garbage collector off during each scenario):
   pathbench astar / jps    pb.make(...).plan(grid, start, goal): the public call, with
                            query checks, path building, validation and length
   astar / jps kernel       the numba search plan() runs, on cell indices, in the per-grid
-                           workspace plan() reuses (astar_workspace_search on the padded
-                           grid, jps_workspace_search)
+                           workspace plan() reuses (astar_workspace_search on the grid's
+                           move masks, jps_workspace_search)
   astar_search             the allocating kernel API (fresh padded grid and arrays per call)
   python-pathfinding       AStarFinder.find_path (octile heuristic, diagonal only when
                            both side cells are free); the node grid is built once per
@@ -66,6 +66,7 @@ MAPS = {
     "random-64-64-20": "random-64-64-20-random-1.scen",
     "warehouse-10-20-10-2-1": "warehouse-10-20-10-2-1-random-1.scen",
     "den520d": "den520d.map.scen",
+    "arena": "arena.map.scen",
 }
 # MovingAI lengths are printed to 6 significant digits in den520d.map.scen, 8 decimals elsewhere.
 OPTIMUM_RTOL = 1e-5
@@ -187,14 +188,14 @@ class PyAStar2d(Contender):
 
 def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                  gy: int) -> tuple[np.ndarray, int]:
-    return astar_workspace_search(ws.padded, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
-                                  ws.stamp())
+    return astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
+                                  ws.heap, ws.stamp())
 
 
 def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                gy: int) -> tuple[np.ndarray, int]:
     return jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent, ws.mark,
-                                ws.stamp())
+                                ws.heap, ws.stamp())
 
 
 def astar_fresh(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
@@ -320,7 +321,10 @@ def notes(all_m: dict[str, dict]) -> list[str]:
     for mname, m in all_m.items():
         exp = ", ".join(f"{k.split()[0]} {statistics.median(v):.0f}"
                         for k, v in m["expansions"].items() if k.endswith(" kernel"))
-        rows.append(f"- {mname}: median expansions {exp}; python-pathfinding Grid.cleanup() "
+        rate = statistics.median(np.array(m["expansions"]["astar kernel"])
+                                 / np.array(m["times"]["astar kernel"])) / 1e6
+        rows.append(f"- {mname}: median expansions {exp}; astar kernel {rate:.1f} M "
+                    f"expansions/s (median over queries); python-pathfinding Grid.cleanup() "
                     f"between queries (not in its time above) {1e3 * m['pf_cleanup']:.2f} ms")
     return rows
 
@@ -340,13 +344,14 @@ def targets(all_m: dict[str, dict]) -> list[str]:
     for mname in all_m:
         pa = med(mname, "pathbench astar plan()") / med(mname, "pyastar2d astar_path")
         pak = med(mname, "astar kernel") / med(mname, "pyastar2d C core")
-        rows.append(f"| astar within 1.5x of pyastar2d | {mname} | plan()/astar_path {pa:.2f}x, "
-                    f"kernel/C core {pak:.2f}x | {'met' if pa <= 1.5 else 'NOT met'} |")
-    if "den520d" in all_m:
-        j = med("den520d", "pathbench jps plan()") / med("den520d", "pathbench astar plan()")
-        jk = med("den520d", "jps kernel") / med("den520d", "astar kernel")
-        rows.append(f"| jps faster than astar | den520d | plan() {j:.2f}x astar's time, "
-                    f"kernel {jk:.2f}x | {'met' if j < 1 else 'NOT met'} |")
+        rows.append(f"| astar within 1.2x of pyastar2d | {mname} | plan()/astar_path {pa:.2f}x, "
+                    f"kernel/C core {pak:.2f}x | {'met' if pa <= 1.2 else 'NOT met'} |")
+    for mname in all_m:
+        j = med(mname, "pathbench astar plan()") / med(mname, "pathbench jps plan()")
+        jk = med(mname, "astar kernel") / med(mname, "jps kernel")
+        verdict = "met" if min(j, jk) >= 3 else ("kernel only" if jk >= 3 else "NOT met")
+        rows.append(f"| jps >= 3x faster than astar | {mname} | plan() {j:.1f}x, "
+                    f"kernel {jk:.1f}x | {verdict} |")
     return rows
 
 
