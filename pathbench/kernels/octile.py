@@ -73,13 +73,17 @@ def move_masks(pad: np.ndarray) -> np.ndarray:
     ``move_allowed``; blocked cells (the border too) get 0. One byte read then replaces the
     up to three occupancy reads of a move test."""
     hp, wp = pad.shape
-    out = np.zeros((hp, wp), np.uint8)
+    blocked = pad.reshape(-1)
+    out = np.zeros(hp * wp, np.uint8)
+    offset = DY * wp + DX
     for y in range(1, hp - 1):
-        for x in range(1, wp - 1):
-            if not pad[y, x]:
-                m = 0
-                for d in range(8):
-                    if move_allowed(pad, x, y, DX[d], DY[d]):
-                        m |= 1 << d
-                out[y, x] = m
-    return out
+        for p in range(y * wp + 1, y * wp + wp - 1):  # the border keeps every step inside
+            if blocked[p]:
+                continue
+            m = 0
+            for d in range(8):
+                if not (blocked[p + offset[d]] or (
+                        d >= 4 and (blocked[p + DX[d]] or blocked[p + DY[d] * wp]))):
+                    m |= 1 << d
+            out[p] = m
+    return out.reshape(hp, wp)
