@@ -2,7 +2,8 @@
 
 Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_grow``
 doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
-(``heap_new_bits``): the functions compile for either, and integer keys compare faster.
+(``heap_new_bits``, or the rows of ``heap_rows``, the storage a workspace keeps between
+searches): the functions compile for either, and integer keys compare faster.
 ``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
 whose keys are non-negative can use integer keys and pop in exactly the same order.
 
