@@ -78,12 +78,13 @@ def jump_table(pad: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True, inline="always")
-def _jump_straight(table: np.ndarray, p: int, d: int, wp: int, goal: int) -> int:
-    """Jump from padded cell p along straight direction d; the jump point, or -1 if none."""
+def _jump_straight(table: np.ndarray, p: int, x: int, y: int, d: int, wp: int, goal: int,
+                   gx: int, gy: int) -> int:
+    """Jump from padded cell p = (x, y) along straight direction d; the jump point, or -1
+    if none. (gx, gy) is the padded goal cell ``goal``."""
     v = table[d, p]
     reach = v if v > 0 else -v
     dx, dy = DX[d], DY[d]
-    x, y, gx, gy = p % wp, p // wp, goal % wp, goal // wp
     if dx != 0:
         k = (gx - x) * dx
         if gy == y and 0 < k <= reach:
@@ -98,19 +99,22 @@ def _jump_straight(table: np.ndarray, p: int, d: int, wp: int, goal: int) -> int
 
 
 @nb.njit(cache=True)
-def _jump_diagonal(blocked: np.ndarray, table: np.ndarray, p: int, dx: int, dy: int, wp: int,
-                   goal: int) -> int:
-    """Jump from padded cell p along the diagonal (dx, dy); the jump point, or -1 if none."""
+def _jump_diagonal(blocked: np.ndarray, table: np.ndarray, p: int, x: int, y: int, dx: int,
+                   dy: int, wp: int, goal: int, gx: int, gy: int) -> int:
+    """Jump from padded cell p = (x, y) along the diagonal (dx, dy); the jump point, or -1
+    if none."""
     dh = 1 - dx  # straight direction index of (dx, 0): 0 for +x, 2 for -x
     dv = 2 - dy  # of (0, dy): 1 for +y, 3 for -y
     while True:
         if blocked[p + dx] or blocked[p + dy * wp] or blocked[p + dx + dy * wp]:
             return -1
         p += dx + dy * wp
+        x += dx
+        y += dy
         if p == goal:
             return p
-        if (_jump_straight(table, p, dh, wp, goal) >= 0
-                or _jump_straight(table, p, dv, wp, goal) >= 0):
+        if (_jump_straight(table, p, x, y, dh, wp, goal, gx, gy) >= 0
+                or _jump_straight(table, p, x, y, dv, wp, goal, gx, gy) >= 0):
             return p
 
 
@@ -202,9 +206,9 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
             if not _successor(blocked, node, wp, px, py, ex, ey):
                 continue
             if d >= 4:
-                jp = _jump_diagonal(blocked, table, node, ex, ey, wp, goal)
+                jp = _jump_diagonal(blocked, table, node, x, y, ex, ey, wp, goal, gx + 1, gy + 1)
             else:
-                jp = _jump_straight(table, node, d, wp, goal)
+                jp = _jump_straight(table, node, x, y, d, wp, goal, gx + 1, gy + 1)
             if jp < 0 or mark[jp] == closed:
                 continue
             jx, jy = jp % wp, jp // wp
