@@ -64,3 +64,26 @@ def padded(occ: np.ndarray) -> np.ndarray:
     out = np.ones((h + 2, w + 2), np.bool_)
     out[1:h + 1, 1:w + 1] = occ
     return out
+
+
+@nb.njit(cache=True)
+def move_masks(pad: np.ndarray) -> np.ndarray:
+    """Legal moves of every cell of a padded grid (``padded``), uint8, shaped like ``pad``:
+    bit d is set when the step in direction d (``DX``/``DY``) from that free cell obeys
+    ``move_allowed``; blocked cells (the border too) get 0. One byte read then replaces the
+    up to three occupancy reads of a move test."""
+    hp, wp = pad.shape
+    blocked = pad.reshape(-1)
+    out = np.zeros(hp * wp, np.uint8)
+    offset = DY * wp + DX
+    for y in range(1, hp - 1):
+        for p in range(y * wp + 1, y * wp + wp - 1):  # the border keeps every step inside
+            if blocked[p]:
+                continue
+            m = 0
+            for d in range(8):
+                if not (blocked[p + offset[d]] or (
+                        d >= 4 and (blocked[p + DX[d]] or blocked[p + DY[d] * wp]))):
+                    m |= 1 << d
+            out[p] = m
+    return out.reshape(hp, wp)
