@@ -1,7 +1,8 @@
 """Path metrics: plain functions of a path (N x 2 world coordinates) and its Grid.
 
-``METRICS`` maps a column name to a function ``(grid, path) -> float``; ``compute_metrics``
-evaluates them all, so the runner adds a column by adding an entry here.
+``METRICS`` maps a column name to a function ``(grid, path) -> float`` of a checked path
+(finite, N x 2 floats, N >= 1); ``compute_metrics`` checks the path once and evaluates them
+all, so the runner adds a column by adding an entry here.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from scipy.ndimage import distance_transform_edt
 from pathbench.geometry import path_length
 from pathbench.grid import Grid
 from pathbench.kernels.clearance import path_clearance
+from pathbench.kernels.turning import turning_terms
 
 _DEGENERATE = 1e-12  # segments shorter than this have no direction (as in tidy_path)
 
@@ -22,10 +24,10 @@ __all__ = ["METRICS", "compute_metrics", "min_clearance", "path_length", "turnin
 
 
 def _as_path(path: np.ndarray) -> np.ndarray:
-    p = np.asarray(path, dtype=float)
+    p = np.ascontiguousarray(path, dtype=float)
     if p.size == 0:
         return p.reshape(0, 2)
-    if p.ndim != 2 or p.shape[1] != 2 or not np.all(np.isfinite(p)):
+    if p.ndim != 2 or p.shape[1] != 2 or not np.isfinite(p).all():
         raise ValueError(f"path must be a finite N x 2 array of world coordinates, "
                          f"got shape {p.shape}")
     return p
@@ -34,14 +36,12 @@ def _as_path(path: np.ndarray) -> np.ndarray:
 def turning_angle_sum(path: np.ndarray) -> float:
     """Smoothness: the sum of absolute turning angles (radians, each in [0, pi]) between
     consecutive segments, after dropping zero-length segments. 0 for a straight path."""
-    seg = np.diff(_as_path(path), axis=0)
-    seg = seg[np.hypot(seg[:, 0], seg[:, 1]) > _DEGENERATE]
-    if len(seg) < 2:
-        return 0.0
-    a, b = seg[:-1], seg[1:]
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    dot = np.sum(a * b, axis=1)
-    return float(np.sum(np.arctan2(np.abs(cross), dot)))
+    return _turning(_as_path(path))
+
+
+def _turning(p: np.ndarray) -> float:
+    cross, dot = turning_terms(p, _DEGENERATE)
+    return float(np.sum(np.arctan2(cross, dot))) if len(cross) else 0.0
 
 
 def min_clearance(grid: Grid, path: np.ndarray) -> float:
@@ -53,9 +53,11 @@ def min_clearance(grid: Grid, path: np.ndarray) -> float:
     of the cell centres only bounds which blocked squares are measured
     (``pathbench.kernels.clearance``).
     """
-    p = np.ascontiguousarray(_as_path(path))
-    if len(p) == 0:
-        return float("nan")
+    p = _as_path(path)
+    return _clearance(grid, p) if len(p) else float("nan")
+
+
+def _clearance(grid: Grid, p: np.ndarray) -> float:
     centre_dist, near_x, near_y = _nearest_obstacles(grid)
     return float(path_clearance(grid.occupancy, p, centre_dist, near_x, near_y))
 
@@ -73,9 +75,9 @@ def _nearest_obstacles(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 METRICS: dict[str, Callable[[Grid, np.ndarray], float]] = {
-    "length": lambda grid, path: path_length(_as_path(path)),
-    "smoothness": lambda grid, path: turning_angle_sum(path),
-    "min_clearance": min_clearance,
+    "length": lambda grid, path: path_length(path),
+    "smoothness": lambda grid, path: _turning(path),
+    "min_clearance": _clearance,
 }
 
 

@@ -6,7 +6,10 @@ planning) and since when, and kills a worker whose trial runs past ``timeout_s``
 ``GRACE_S`` (or whose warm-up runs past the warm-up limit). A worker that exits is pinned to
 the trial it was running, which is recorded as ``crashed``; the unfinished rest of its
 chunk goes back in the queue and a fresh worker takes its place. Records come back
-batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs.
+batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs. A chunk is
+sized to about ``CHUNK_S`` of work once trials have been timed, so cheap trials cost few
+round trips; a planner class travels to each worker once (cloudpickle), not with every
+chunk.
 
 Workers are plain interpreters started with ``subprocess`` (not ``multiprocessing``, which
 cannot start children from inside the loky worker that runs a job of a Hydra multirun).
@@ -17,6 +20,7 @@ warm workers.
 from __future__ import annotations
 
 import atexit
+import io
 import mmap
 import os
 import pickle
@@ -33,11 +37,14 @@ from typing import Any
 
 import cloudpickle
 
+from pathbench.planners.base import Planner
 from pathbench.trial import TrialSpec, base_record
 
 GRACE_S = 1.0  # past timeout_s, the time the in-worker limit gets to report before the kill
 SEND_EVERY_S = 0.2  # a worker sends the records it holds at least this often
-MAX_CHUNK = 64
+CHUNK_S = 0.5  # once trials are timed, a chunk holds about this many seconds of them
+FIRST_CHUNK = 64  # at most this many trials before any was timed
+MAX_CHUNK = 4096
 _POLL_S = 0.25
 
 # The shared page: (sequence, phase, index in chunk, monotonic start); a seqlock, the
@@ -72,6 +79,32 @@ class _State:
         return phase, int(index), start
 
 
+class _ChunkPickler(pickle.Pickler):
+    """Pickles a chunk of specs with each planner class as a reference into the worker's
+    class table; the classes the worker does not hold yet travel beside it (cloudpickle)."""
+
+    def __init__(self, file: io.BytesIO, sent: dict[type, int], new: dict[int, bytes]):
+        super().__init__(file, protocol=pickle.HIGHEST_PROTOCOL)
+        self.sent, self.new = sent, new
+
+    def persistent_id(self, obj: Any) -> int | None:
+        if not (isinstance(obj, type) and issubclass(obj, Planner)):
+            return None
+        if obj not in self.sent:
+            self.sent[obj] = len(self.sent)
+            self.new[self.sent[obj]] = cloudpickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+        return self.sent[obj]
+
+
+class _ChunkUnpickler(pickle.Unpickler):
+    def __init__(self, data: bytes, classes: dict[int, type]):
+        super().__init__(io.BytesIO(data))
+        self.classes = classes
+
+    def persistent_load(self, pid: int) -> type:
+        return self.classes[pid]
+
+
 class _Worker:
     """The parent's handle on one worker process and the chunk it was given."""
 
@@ -92,13 +125,19 @@ class _Worker:
         page.close()
         self.chunk: list[TrialSpec] = []
         self.unreported: set[int] = set()
+        self.assigned_at = 0.0
+        self.classes: dict[type, int] = {}  # planner classes this worker holds -> their ids
 
     def alive(self) -> bool:
         return self.proc.poll() is None
 
     def assign(self, chunk: list[TrialSpec]) -> None:
         self.chunk, self.unreported = chunk, set(range(len(chunk)))
-        self.tasks.send_bytes(cloudpickle.dumps(chunk, protocol=pickle.HIGHEST_PROTOCOL))
+        self.assigned_at = time.monotonic()
+        buffer, new = io.BytesIO(), {}
+        _ChunkPickler(buffer, self.classes, new).dump(chunk)
+        self.tasks.send_bytes(pickle.dumps((new, buffer.getvalue()),
+                                           protocol=pickle.HIGHEST_PROTOCOL))
 
     def end(self) -> int:
         """Kill the process (if still running), reap it; returns its exit code."""
@@ -134,8 +173,11 @@ def _died(code: int) -> str:
     return f"exited with code {code}"
 
 
-def _chunk_size(queued: int, n_workers: int) -> int:
-    return max(1, min(MAX_CHUNK, queued // (4 * n_workers)))
+def _chunk_size(queued: int, n_workers: int, trial_s: float | None) -> int:
+    """A quarter of each worker's share of the queue, at most ``CHUNK_S`` of trials that
+    take ``trial_s`` each (``FIRST_CHUNK`` trials while none was timed)."""
+    most = FIRST_CHUNK if trial_s is None else CHUNK_S / max(trial_s, 1e-9)
+    return max(1, min(MAX_CHUNK, int(most), queued // (4 * n_workers)))
 
 
 def run_supervised(specs: list[TrialSpec], n_workers: int,
@@ -147,6 +189,7 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
     alone: deque[TrialSpec] = deque()  # unfinished when a worker died between trials
     # (planner, params, env) whose warm-up hung or killed its worker -> (status, error)
     broken: dict[tuple[type, str, str], tuple[str, str]] = {}
+    pace: list[float] = []  # seconds per trial of the last chunk a worker finished
 
     def config(spec: TrialSpec) -> tuple[type, str, str]:
         return spec.planner_cls, spec.params_json, spec.env_json
@@ -173,11 +216,14 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         else:
             w.end()
 
-    def retire(w: _Worker, records: list[dict[str, Any]], blame: int | None) -> None:
-        """Take ``w`` out; requeue its unfinished trials except ``blame``, whose record is given."""
+    def retire(w: _Worker, records: list[dict[str, Any]], blame: int | None,
+               known: bool = False) -> None:
+        """Take ``w`` out; requeue its unfinished trials except ``blame``, whose record is
+        given. Unless ``known`` (the worker said why it left), a death with no trial to
+        blame makes every unfinished trial a suspect, to be run alone."""
         workers.remove(w)
         rest = [w.chunk[i] for i in sorted(w.unreported) if i != blame]
-        suspects = blame is None and len(rest) > 1  # nothing says which one killed it
+        suspects = blame is None and not known and len(rest) > 1
         (alone if suspects else queue).extendleft(reversed(rest))
         deliver(records)
 
@@ -207,10 +253,11 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         w.unreported.difference_update(i for i, _ in batch)
         deliver([rec for _, rec in batch])
         if note == DONE:
+            pace[:] = [(time.monotonic() - w.assigned_at) / len(w.chunk)]
             w.chunk, w.unreported = [], set()
         elif note == RETIRE:  # it timed out in Python and leaves (no half-compiled state kept)
             w.end()
-            retire(w, [], None)
+            retire(w, [], None, known=True)
             return False
         return True
 
@@ -242,7 +289,8 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
     try:
         while queue or alone or any(w.chunk for w in workers):
             for w in [w for w in workers if not w.chunk] + [None] * (n_workers - len(workers)):
-                chunk = take(1 if alone else _chunk_size(len(queue), n_workers))
+                chunk = take(1 if alone else _chunk_size(len(queue), n_workers,
+                                                         pace[0] if pace else None))
                 if not chunk:
                     break
                 if w is None:
@@ -294,11 +342,14 @@ def worker_main(task_fd: int, result_fd: int, page_fd: int, parent: int) -> None
     def send(batch: list, note: str) -> None:
         results.send_bytes(pickle.dumps((batch, note), protocol=pickle.HIGHEST_PROTOCOL))
 
+    classes: dict[int, type] = {}
     while True:
         try:
-            chunk = pickle.loads(tasks.recv_bytes())
+            new, data = pickle.loads(tasks.recv_bytes())
         except EOFError:
             return
+        classes.update((k, cloudpickle.loads(v)) for k, v in new.items())
+        chunk = _ChunkUnpickler(data, classes).load()
         batch: list[tuple[int, dict[str, Any]]] = []
         last = time.monotonic()
         for i, spec in enumerate(chunk):

@@ -18,12 +18,12 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from datetime import datetime, timezone
+from datetime import datetime, timedelta, timezone
 from typing import Any
 
 import numpy as np
 
-from pathbench.envs import build_environment
+from pathbench.envs import Environment, build_environment
 from pathbench.planners.base import Planner, PlanResult
 
 
@@ -95,11 +95,15 @@ def _warm_dynamic() -> float:
 _warm_queries: set[tuple[type[Planner], str, str]] = set()
 
 
+def _warm_key(spec: TrialSpec, query: Any) -> tuple[type[Planner], str, str]:
+    return spec.planner_cls, spec.params_json, query.grid.id
+
+
 def _warm_query(spec: TrialSpec, planner: Planner, query: Any) -> float:
     """Plan the trial's query once, untimed, the first time this worker meets its (planner,
     map): what a first call pays on a new map (workspaces sized to the map, caches, JIT paths
     the tiny warm-up query missed) is never a trial's time. Returns the seconds paid."""
-    key = (spec.planner_cls, spec.params_json, query.grid.id)
+    key = _warm_key(spec, query)
     if key in _warm_queries:
         return 0.0
     t0 = time.perf_counter()
@@ -133,6 +137,31 @@ def _time_limit(seconds: float | None, what: str = "trial") -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+_environments: dict[str, Environment] = {}
+
+
+def _environment(env_json: str) -> Environment:
+    """This worker's env for a spec's (canonical) env JSON, parsed and built once."""
+    env = _environments.get(env_json)
+    if env is None:
+        env = _environments[env_json] = build_environment(json.loads(env_json))
+    return env
+
+
+_EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
+_second: list[Any] = [None, ""]  # the last whole second formatted, and its text
+
+
+def utc_now_iso() -> str:
+    """``datetime.now(timezone.utc).isoformat(timespec="milliseconds")``, the same text (the
+    clock read in nanoseconds, floored to milliseconds as datetime floors it), with the
+    date and time of day formatted once per second."""
+    seconds, nanos = divmod(time.time_ns(), 1_000_000_000)
+    if seconds != _second[0]:
+        _second[:] = [seconds, (_EPOCH + timedelta(seconds=seconds)).isoformat()[:19]]
+    return f"{_second[1]}.{nanos // 1_000_000:03d}+00:00"
+
+
 def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]:
     """The identity columns of a trial's record (provenance is in the job's manifest, by
     ``run``)."""
@@ -144,7 +173,7 @@ def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]
         "length": math.inf, "optimal_length": spec.optimal_length,
         "optimal_anyangle": spec.optimal_anyangle, "movement": spec.planner_cls.movement,
         "run": spec.run,
-        "started_at": datetime.now(timezone.utc).isoformat(timespec="milliseconds"),
+        "started_at": utc_now_iso(),
     }
 
 
@@ -176,9 +205,9 @@ def _outcome(record: dict[str, Any], spec: TrialSpec, grid: Any, res: PlanResult
     record.update(status=res.status, success=bool(res.success), length=float(res.length),
                   movement=res.info.get("movement", record["movement"]),
                   expansions=int(res.expansions), iterations=int(res.iterations),
-                  info=json.dumps(res.info, default=_json_default, sort_keys=True))
+                  info=_INFO_JSON.encode(res.info))
     if res.convergence is not None:
-        record["convergence"] = [float(v) for v in np.asarray(res.convergence)]
+        record["convergence"] = np.asarray(res.convergence, dtype=float).tolist()
     if res.success:
         record.update(compute_metrics(grid, res.path))
         record["suboptimality"] = res.length / spec.optimal_length - 1.0
@@ -194,6 +223,10 @@ def _json_default(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     return str(value)
+
+
+# json.dumps(info, default=_json_default, sort_keys=True), without building an encoder per call
+_INFO_JSON = json.JSONEncoder(default=_json_default, sort_keys=True)
 
 
 def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: Any,
@@ -227,14 +260,14 @@ def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: 
                   waits=int(travel.waits), travel_f=j.travel_f, travel_f1=j.travel_f1,
                   travel_f2=j.travel_f2, min_clearance_dynamic=j.min_clearance_dynamic,
                   expansions=int(travel.expansions), iterations=int(travel.iterations),
-                  info=json.dumps(info, default=_json_default, sort_keys=True))
+                  info=_INFO_JSON.encode(info))
     if travel.local is not None:
         local_f, local_f1, local_f2 = travel.local.means()
         record.update(local_solves=travel.local.solves,
                       local_first_try_collisions=travel.local.first_try_collisions,
                       local_f=local_f, local_f1=local_f1, local_f2=local_f2)
     if travel.convergence is not None:
-        record["convergence"] = [float(v) for v in np.asarray(travel.convergence)]
+        record["convergence"] = np.asarray(travel.convergence, dtype=float).tolist()
     if arrived:
         record.update(compute_metrics(query.grid, travel.points))
         record["suboptimality"] = j.length / spec.optimal_length - 1.0
@@ -265,7 +298,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
     record = base_record(spec, "error")
     try:
         mark("warmup")
-        env = build_environment(json.loads(spec.env_json))
+        env = _environment(spec.env_json)
         query = env.queries[spec.query_index]
         record.update(env_kind=env.kind, map_id=query.grid.id, bucket=query.bucket)
         rng = np.random.default_rng(spec.seed)
@@ -278,7 +311,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
         planner, record["compile_s"] = _planner_for(spec)
         if world is not None:
             record["compile_s"] += _warm_dynamic()
-        else:
+        elif _warm_key(spec, query) not in _warm_queries:
             mark("first_plan")
             with _time_limit(spec.timeout_s, "the untimed first plan of this map (warm-up)"):
                 record["compile_s"] += _warm_query(spec, planner, query)

@@ -35,6 +35,26 @@ def test_turning_angle_sum(path: list, expected: float) -> None:
     assert metrics.turning_angle_sum(np.array(path, dtype=float)) == pytest.approx(expected)
 
 
+def numpy_turning_angle_sum(path: np.ndarray) -> float:
+    """The metric as array operations (its definition before the compiled kernel)."""
+    seg = np.diff(path, axis=0)
+    seg = seg[np.hypot(seg[:, 0], seg[:, 1]) > 1e-12]
+    if len(seg) < 2:
+        return 0.0
+    a, b = seg[:-1], seg[1:]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return float(np.sum(np.arctan2(np.abs(cross), np.sum(a * b, axis=1))))
+
+
+@settings(max_examples=300, deadline=None)
+@given(points=st.lists(st.tuples(st.one_of(st.floats(-50, 50), st.integers(-5, 5)),
+                                 st.one_of(st.floats(-50, 50), st.integers(-5, 5))),
+                       min_size=1, max_size=300))
+def test_turning_angle_sum_is_the_array_definition_to_the_last_bit(points: list) -> None:
+    path = np.array(points, dtype=float)
+    assert metrics.turning_angle_sum(path) == numpy_turning_angle_sum(path)
+
+
 def wall_grid() -> pb.Grid:
     """10 x 10 with row y = 2 blocked from x = 0 to x = 7 (squares [0, 8] x [2, 3])."""
     occ = np.zeros((10, 10), dtype=bool)

@@ -225,3 +225,39 @@ def test_a_hung_warm_up_is_recorded_and_poisons_nothing():
 def test_an_unknown_backend_is_refused_by_name():
     with pytest.raises(ValueError, match="runner.backend = 'loky' is not allowed"):
         run_trials([], backend="loky")
+
+
+def test_a_planner_class_travels_to_a_worker_once_and_warms_once():
+    """A class pickled by value (as for a plugin module a worker cannot import) reaches the
+    worker through its class table: every chunk finds the same class, its warm planner and
+    warm maps."""
+    import sys
+
+    import cloudpickle
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    try:
+        specs = expand_trials(RandomDetour, {}, TINY_ENV, trials=150)
+        records = run_trials(specs, n_jobs=1)
+    finally:
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    assert len(records) == 300 and {r["status"] for r in records} == {"ok"}
+    warmed = [r for r in records if r["compile_s"] > 0]
+    assert len(warmed) == 2  # the planner once, then each of the two maps' first plan
+
+
+def test_the_started_at_text_is_datetimes_isoformat(monkeypatch):
+    from datetime import datetime, timedelta, timezone
+
+    from pathbench import trial
+
+    epoch = datetime(1970, 1, 1, tzinfo=timezone.utc)
+    for ns in (0, 999_999, 1_000_000, 1_781_234_567_999_999_999, 1_781_234_568_000_000_000,
+               1_781_234_568_123_456_789, 951_782_400_500_000_000):  # 2000-02-29
+        monkeypatch.setattr(trial.time, "time_ns", lambda ns=ns: ns)
+        expected = (epoch + timedelta(microseconds=ns // 1000)).isoformat(timespec="milliseconds")
+        assert trial.utc_now_iso() == expected
+    monkeypatch.undo()
+    before = datetime.now(timezone.utc)
+    now = datetime.fromisoformat(trial.utc_now_iso())
+    assert before - timedelta(milliseconds=1) <= now <= datetime.now(timezone.utc)
