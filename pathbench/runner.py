@@ -1,5 +1,6 @@
 """Expand a (planner, env) job into seeded trials and run them: on supervised local worker
-processes (the default, pathbench/pool.py), in this process, or on a dask cluster.
+processes (the default, pathbench/pool.py), in this process, or on a dask cluster (one
+client per process, kept between jobs; trials sent in batches).
 
 Finished records reach ``on_records`` as they arrive, so a killed run keeps what it
 finished. On the local backend a worker that dies is pinned to the trial it was running
@@ -9,15 +10,13 @@ finished. On the local backend a worker that dies is pinned to the trial it was 
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import json
 import math
 import os
-import time
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
-
-import joblib
 
 from pathbench.envs import Environment, build_environment, canonical_json
 from pathbench.planners.base import Planner
@@ -97,26 +96,33 @@ def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg
             for i, q in enumerate(env.queries) for t in range(trials)]
 
 
-def _parallel_context(scheduler: str | None) -> Any:
-    from dask.distributed import Client
-
-    client = Client(scheduler) if scheduler else Client(processes=False)
-    return _DaskContext(client)
+_clients: dict[str | None, Any] = {}  # scheduler address -> this process's dask Client
+DASK_BATCHES_PER_THREAD = 4  # a job's trials go out in about this many tasks per dask thread
+MAX_DASK_BATCH = 1024
 
 
-class _DaskContext:
-    """Runs joblib on a dask cluster for the duration of a ``with`` block."""
+def _dask_client(scheduler: str | None) -> Any:
+    """This process's client of ``scheduler`` (None: an in-process cluster), connected on
+    first use and kept for every later job (closed at exit)."""
+    client = _clients.get(scheduler)
+    if client is None or client.status != "running":
+        from dask.distributed import Client
 
-    def __init__(self, client: Any):
-        self.client = client
-        self._config = joblib.parallel_config(backend="dask")
+        client = Client(scheduler) if scheduler else Client(processes=False)
+        _clients[scheduler] = client
+    return client
 
-    def __enter__(self) -> None:
-        self._config.__enter__()
 
-    def __exit__(self, *exc: Any) -> None:
-        self._config.__exit__(*exc)
-        self.client.close()
+@atexit.register
+def _close_clients() -> None:
+    for client in _clients.values():
+        client.close()
+    _clients.clear()
+
+
+def run_batch(specs: list[TrialSpec]) -> list[dict[str, Any]]:
+    """One dask task: the records of a batch of trials, run one after another."""
+    return [run_trial(spec) for spec in specs]
 
 
 def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "local",
@@ -129,10 +135,11 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loca
     ``backend``: ``local`` (``n_jobs`` supervised worker processes, pathbench/pool.py: a
     crash, an exit or a hang anywhere in a trial becomes its record, and the rest goes on),
     ``sequential`` (this process, unprotected: for debugging) or ``dask`` (a cluster at
-    ``scheduler``; only the in-Python time limit applies there, and a crash is dask's to
-    handle). ``on_records`` gets each batch of finished records as it arrives; ``progress``
-    the number just finished. ``warmup_timeout_s`` limits a worker's warm-up (env, planner,
-    JIT) on the local backend; planning has ``spec.timeout_s``.
+    ``scheduler``, through one client per process, the trials sent in batches; only the
+    in-Python time limit applies there, and a crash is dask's to handle; ``n_jobs`` is the
+    cluster's to set). ``on_records`` gets each batch of finished records as it arrives;
+    ``progress`` the number just finished. ``warmup_timeout_s`` limits a worker's warm-up
+    (env, planner, JIT) on the local backend; planning has ``spec.timeout_s``.
     """
     if backend not in BACKENDS:
         raise ValueError(f"runner.backend = {backend!r} is not allowed; "
@@ -153,22 +160,24 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loca
         for spec in specs:
             deliver([run_trial(spec)])
     elif backend == "dask":
-        _run_dask(specs, n_jobs, scheduler, deliver)
+        _run_dask(specs, scheduler, deliver)
     elif specs:
         workers = (os.cpu_count() or 1) if n_jobs == -1 else max(1, n_jobs)
         run_supervised(specs, min(workers, len(specs)), deliver, warmup_timeout_s)
     return records
 
 
-def _run_dask(specs: list[TrialSpec], n_jobs: int, scheduler: str | None,
+def _run_dask(specs: list[TrialSpec], scheduler: str | None,
               deliver: Callable[[list[dict[str, Any]]], None]) -> None:
-    with _parallel_context(scheduler):
-        parallel = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")
-        chunk: list[dict[str, Any]] = []
-        last = time.monotonic()
-        for rec in parallel(joblib.delayed(run_trial)(s) for s in specs):
-            chunk.append(rec)
-            if time.monotonic() - last > 0.2 or len(chunk) >= 256:
-                deliver(chunk)
-                chunk, last = [], time.monotonic()
-        deliver(chunk)
+    """The trials as batches on the cluster's threads (``DASK_BATCHES_PER_THREAD`` batches
+    per thread, for balance); each batch's records are delivered as it finishes."""
+    from dask.distributed import as_completed
+
+    if not specs:
+        return
+    client = _dask_client(scheduler)
+    threads = max(1, sum(client.nthreads().values()))
+    size = max(1, min(MAX_DASK_BATCH, len(specs) // (DASK_BATCHES_PER_THREAD * threads)))
+    batches = [specs[i:i + size] for i in range(0, len(specs), size)]
+    for future in as_completed(client.map(run_batch, batches, pure=False)):
+        deliver(future.result())
