@@ -20,8 +20,9 @@ warm workers.
 from __future__ import annotations
 
 import atexit
-import io
+import dataclasses
 import mmap
+import operator
 import os
 import pickle
 import signal
@@ -37,7 +38,6 @@ from typing import Any
 
 import cloudpickle
 
-from pathbench.planners.base import Planner
 from pathbench.trial import TrialSpec, base_record
 
 GRACE_S = 1.0  # past timeout_s, the time the in-worker limit gets to report before the kill
@@ -79,30 +79,37 @@ class _State:
         return phase, int(index), start
 
 
-class _ChunkPickler(pickle.Pickler):
-    """Pickles a chunk of specs with each planner class as a reference into the worker's
-    class table; the classes the worker does not hold yet travel beside it (cloudpickle)."""
-
-    def __init__(self, file: io.BytesIO, sent: dict[type, int], new: dict[int, bytes]):
-        super().__init__(file, protocol=pickle.HIGHEST_PROTOCOL)
-        self.sent, self.new = sent, new
-
-    def persistent_id(self, obj: Any) -> int | None:
-        if not (isinstance(obj, type) and issubclass(obj, Planner)):
-            return None
-        if obj not in self.sent:
-            self.sent[obj] = len(self.sent)
-            self.new[self.sent[obj]] = cloudpickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
-        return self.sent[obj]
+_FIELDS = tuple(f.name for f in dataclasses.fields(TrialSpec))
+_CLASS = _FIELDS.index("planner_cls")
+_fields_of = operator.attrgetter(*_FIELDS)
 
 
-class _ChunkUnpickler(pickle.Unpickler):
-    def __init__(self, data: bytes, classes: dict[int, type]):
-        super().__init__(io.BytesIO(data))
-        self.classes = classes
+def _pack(chunk: list[TrialSpec], sent: dict[type, int]) -> bytes:
+    """A chunk as rows of field values (cheap to pickle), each planner class replaced by its
+    number in the worker's class table; classes the worker does not hold yet travel beside
+    the rows (cloudpickle, so a class defined in a script or test still arrives)."""
+    new: dict[int, bytes] = {}
+    rows = []
+    for spec in chunk:
+        row = list(_fields_of(spec))
+        cls = row[_CLASS]
+        if cls not in sent:
+            sent[cls] = len(sent)
+            new[sent[cls]] = cloudpickle.dumps(cls, protocol=pickle.HIGHEST_PROTOCOL)
+        row[_CLASS] = sent[cls]
+        rows.append(row)
+    return pickle.dumps((new, rows), protocol=pickle.HIGHEST_PROTOCOL)
 
-    def persistent_load(self, pid: int) -> type:
-        return self.classes[pid]
+
+def _unpack(data: bytes, classes: dict[int, type]) -> list[TrialSpec]:
+    """The worker's side of ``_pack``; ``classes`` is its class table, extended here."""
+    new, rows = pickle.loads(data)
+    classes.update((k, cloudpickle.loads(v)) for k, v in new.items())
+    chunk = []
+    for row in rows:
+        row[_CLASS] = classes[row[_CLASS]]
+        chunk.append(TrialSpec(*row))
+    return chunk
 
 
 class _Worker:
@@ -134,10 +141,7 @@ class _Worker:
     def assign(self, chunk: list[TrialSpec]) -> None:
         self.chunk, self.unreported = chunk, set(range(len(chunk)))
         self.assigned_at = time.monotonic()
-        buffer, new = io.BytesIO(), {}
-        _ChunkPickler(buffer, self.classes, new).dump(chunk)
-        self.tasks.send_bytes(pickle.dumps((new, buffer.getvalue()),
-                                           protocol=pickle.HIGHEST_PROTOCOL))
+        self.tasks.send_bytes(_pack(chunk, self.classes))
 
     def end(self) -> int:
         """Kill the process (if still running), reap it; returns its exit code."""
@@ -345,11 +349,9 @@ def worker_main(task_fd: int, result_fd: int, page_fd: int, parent: int) -> None
     classes: dict[int, type] = {}
     while True:
         try:
-            new, data = pickle.loads(tasks.recv_bytes())
+            chunk = _unpack(tasks.recv_bytes(), classes)
         except EOFError:
             return
-        classes.update((k, cloudpickle.loads(v)) for k, v in new.items())
-        chunk = _ChunkUnpickler(data, classes).load()
         batch: list[tuple[int, dict[str, Any]]] = []
         last = time.monotonic()
         for i, spec in enumerate(chunk):
