@@ -31,7 +31,8 @@ LOCK_FILE = ".trials.lock"  # a run holds it (fcntl.flock) while it reads and ex
 log = logging.getLogger("pathbench")
 
 # collided: on a dynamic env, the robot reached the goal but hit an obstacle on the way.
-STATUSES = ("ok", "no_path", "invalid", "error", "timeout", "crashed", "collided")
+# memory: its worker held more than runner.memory_limit_mb during the trial (pathbench/pool.py).
+STATUSES = ("ok", "no_path", "invalid", "error", "timeout", "crashed", "collided", "memory")
 
 # column -> pandas dtype; order is the order in the files. Integer columns are nullable
 # ("Int64"), so a trial that failed before it measured anything still fits.
@@ -59,6 +60,7 @@ SCHEMA: dict[str, str] = {
     "time_s": "float64",              # wall time of the planning call; warm-up excluded
     "cpu_time_s": "float64",          # CPU time of the planning call (time.thread_time)
     "compile_s": "float64",           # warm-up (JIT, caches) this worker paid before the trial
+    "peak_rss_mb": "float64",         # the worker's peak resident memory in the planning call
     "expansions": "Int64",
     "iterations": "Int64",
     "smoothness": "float64",          # sum of absolute turning angles, radians
