@@ -80,7 +80,7 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
     from pathbench.manifest import add_run
 
     resolved_cfg = OmegaConf.to_container(cfg, resolve=True)
-    check_job(resolved_cfg, concurrent_jobs=_concurrent_jobs())
+    check_job(resolved_cfg)
     env_cfg = resolved_cfg["env"]
     params = resolved_cfg["planner"].get("params") or {}
     cls = planner_class(str(cfg.planner.name))
@@ -114,7 +114,8 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
                 _progress(len(todo), label, bool(run.progress)) as bar:
             run_trials(todo, n_jobs=n_jobs, backend=str(run.backend), scheduler=run.scheduler,
                        on_records=store.add, progress=bar.update,
-                       warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S))
+                       warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S),
+                       memory_limit_mb=run.get("memory_limit_mb"))
     path = store.directory / TRIALS_FILE
     frame = store.frame(columns=["status"])
     ok = int((frame["status"] == "ok").sum())

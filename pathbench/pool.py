@@ -3,7 +3,9 @@
 The parent owns every worker. It hands a worker a chunk of trials over a pipe, reads from a
 small page of memory shared with it which trial it runs, in which phase (warm-up or
 planning) and since when, and kills a worker whose trial runs past ``timeout_s`` plus
-``GRACE_S`` (or whose warm-up runs past the warm-up limit). A worker that exits is pinned to
+``GRACE_S`` (or whose warm-up runs past the warm-up limit), or whose resident memory, read
+every ``MEMORY_EVERY_S`` while it runs a trial, is above ``runner.memory_limit_mb`` (that
+trial's row: status ``memory``, with the memory read). A worker that exits is pinned to
 the trial it was running, which is recorded as ``crashed``; the unfinished rest of its
 chunk goes back in the queue and a fresh worker takes its place. Records come back
 batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs. A chunk is
@@ -38,6 +40,7 @@ from typing import Any
 
 import cloudpickle
 
+from pathbench.peak_memory import resident_mb
 from pathbench.trial import TrialSpec, base_record
 
 GRACE_S = 1.0  # past timeout_s, the time the in-worker limit gets to report before the kill
@@ -45,6 +48,7 @@ SEND_EVERY_S = 0.2  # a worker sends the records it holds at least this often
 CHUNK_S = 0.5  # once trials are timed, a chunk holds about this many seconds of them
 FIRST_CHUNK = 64  # at most this many trials before any was timed
 MAX_CHUNK = 4096
+MEMORY_EVERY_S = 0.05  # with a memory limit: how often a busy worker's resident memory is read
 _POLL_S = 0.25
 
 # The shared page: (sequence, phase, index in chunk, monotonic start); a seqlock, the
@@ -186,7 +190,7 @@ def _chunk_size(queued: int, n_workers: int, trial_s: float | None) -> int:
 
 def run_supervised(specs: list[TrialSpec], n_workers: int,
                    deliver: Callable[[list[dict[str, Any]]], None],
-                   warmup_timeout_s: float | None) -> None:
+                   warmup_timeout_s: float | None, memory_limit_mb: float | None = None) -> None:
     """Run ``specs`` on ``n_workers`` supervised processes; ``deliver`` gets each batch of
     records. Every spec ends as exactly one record, whatever its planner does."""
     queue: deque[TrialSpec] = deque(specs)
@@ -290,6 +294,27 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         retire(w, [base_record(spec, "timeout", f"{what}; its worker was ended")], index)
         return 0.0
 
+    def check_memory(w: _Worker, limit: float) -> None:
+        """End ``w`` if it holds more than ``limit`` MiB while it runs a trial."""
+        seen = w.state.read()
+        if seen is None or seen[0] == IDLE or seen[1] not in w.unreported:
+            return
+        rss = resident_mb(w.proc.pid)
+        if not rss > limit:  # NaN: it just exited (on_exit records it) or no /proc
+            return
+        phase, index, _ = seen
+        spec = w.chunk[index]
+        what = (f"{_DOING[phase]}: the worker's resident memory reached {rss:.0f} MiB, above "
+                f"runner.memory_limit_mb = {limit:g}")
+        w.end()
+        if phase == WARMUP:
+            broken[config(spec)] = ("memory", f"{what} on an earlier trial of this planner "
+                                              "config on this env")
+        record = base_record(spec, "memory", f"{what}; its worker was ended")
+        record["peak_rss_mb"] = rss
+        retire(w, [record], index)
+
+    next_memory_check = 0.0
     try:
         while queue or alone or any(w.chunk for w in workers):
             for w in [w for w in workers if not w.chunk] + [None] * (n_workers - len(workers)):
@@ -307,6 +332,12 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
             busy = [w for w in workers if w.chunk]
             now = time.monotonic()
             pause = min([_POLL_S, *(check_limits(w, now) for w in list(busy))])
+            if memory_limit_mb is not None:
+                if now >= next_memory_check:
+                    for w in [w for w in workers if w.chunk]:
+                        check_memory(w, memory_limit_mb)
+                    next_memory_check = now + MEMORY_EVERY_S
+                pause = min(pause, MEMORY_EVERY_S)
             busy = [w for w in workers if w.chunk]
             for conn in wait([w.results for w in busy], timeout=max(0.0, pause)):
                 w = next(w for w in busy if w.results is conn)

@@ -129,7 +129,8 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loca
                scheduler: str | None = None,
                on_records: Callable[[list[dict[str, Any]]], None] | None = None,
                progress: Callable[[int], None] | None = None,
-               warmup_timeout_s: float | None = WARMUP_TIMEOUT_S) -> list[dict[str, Any]]:
+               warmup_timeout_s: float | None = WARMUP_TIMEOUT_S,
+               memory_limit_mb: float | None = None) -> list[dict[str, Any]]:
     """Run trials and return their records (in no particular order), one per spec.
 
     ``backend``: ``local`` (``n_jobs`` supervised worker processes, pathbench/pool.py: a
@@ -139,7 +140,9 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loca
     in-Python time limit applies there, and a crash is dask's to handle; ``n_jobs`` is the
     cluster's to set). ``on_records`` gets each batch of finished records as it arrives;
     ``progress`` the number just finished. ``warmup_timeout_s`` limits a worker's warm-up
-    (env, planner, JIT) on the local backend; planning has ``spec.timeout_s``.
+    (env, planner, JIT) on the local backend; planning has ``spec.timeout_s``. On the local
+    backend a worker holding more than ``memory_limit_mb`` MiB during a trial is ended and
+    the trial recorded with status ``memory`` (None: no limit).
     """
     if backend not in BACKENDS:
         raise ValueError(f"runner.backend = {backend!r} is not allowed; "
@@ -163,7 +166,8 @@ def run_trials(specs: Iterable[TrialSpec], n_jobs: int = 1, backend: str = "loca
         _run_dask(specs, scheduler, deliver)
     elif specs:
         workers = (os.cpu_count() or 1) if n_jobs == -1 else max(1, n_jobs)
-        run_supervised(specs, min(workers, len(specs)), deliver, warmup_timeout_s)
+        run_supervised(specs, min(workers, len(specs)), deliver, warmup_timeout_s,
+                       memory_limit_mb)
     return records
 
 

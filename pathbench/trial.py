@@ -2,8 +2,10 @@
 
 ``run_trial`` never raises: an exception (or a planner's ``sys.exit``) becomes a record with
 status ``error``, planning past its time limit one with status ``timeout``; warm-up is
-outside the limit. Faults that end or freeze the process are the supervised pool's to
-record (pathbench/pool.py). On a dynamic env the planner navigates a
+outside the limit. ``peak_rss_mb`` is the process's peak resident memory over the planning
+call (pathbench/peak_memory.py). Faults that end or freeze the process, or take more
+memory than ``runner.memory_limit_mb``, are the supervised pool's to record
+(pathbench/pool.py). On a dynamic env the planner navigates a
 world seeded by the trial's env seed (``pathbench.dynamic.navigate``) and the record
 judges the path it travelled.
 """
@@ -24,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from pathbench.envs import Environment, build_environment
+from pathbench.peak_memory import PeakRSS
 from pathbench.planners.base import Planner, PlanResult
 
 
@@ -76,6 +79,8 @@ def _planner_for(spec: TrialSpec) -> tuple[Planner, float]:
     _planners[key] = planner
     return planner, time.perf_counter() - t0
 
+
+_memory = PeakRSS()  # the process's peak resident memory over each planning call
 
 _dynamic_warm: list[bool] = []
 
@@ -317,6 +322,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
                 record["compile_s"] += _warm_query(spec, planner, query)
         mark("plan")
         with _time_limit(spec.timeout_s):
+            _memory.reset()
             t0, c0 = time.perf_counter(), time.thread_time()
             if world is not None:  # planning, sensing and re-planning: the total compute time
                 from pathbench.dynamic import navigate
@@ -329,6 +335,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
                     res = _smooth(query.grid, res)
             record["time_s"] = time.perf_counter() - t0
             record["cpu_time_s"] = time.thread_time() - c0
+            record["peak_rss_mb"] = _memory.peak_mb()
         if world is not None:
             _travel_outcome(record, spec, world, query, res)
             return record

@@ -16,6 +16,7 @@ FAULTY = {
     "pb_hang_native": "HangsInNative",
     "pb_hang_warmup": "HangsInWarmup",
     "pb_slow": "Slow",
+    "pb_memory_hog": "HogsMemoryOnHalfTheSeeds",
 }
 
 _SOURCE = '''
@@ -78,6 +79,30 @@ _SOURCE = '''
 
         def _plan(self, grid, start, goal, rng):
             _spin(np.zeros(1, dtype=np.int64))
+
+
+    def hogs(rng):
+        """Whether HogsMemoryOnHalfTheSeeds hogs on a trial whose stream is ``rng``."""
+        return int(rng.integers(2)) == 0
+
+
+    class HogsMemoryOnHalfTheSeeds(pb.Planner):
+        """On half the seeds, allocates 64 MiB blocks (every page touched) and keeps them, up
+        to 4 GiB, far past any limit the tests set; on the others, A*'s path."""
+        stochastic = True
+
+        def warmup(self):
+            pb.make("astar").warmup()
+
+        def _plan(self, grid, start, goal, rng):
+            if hogs(rng):
+                blocks = []
+                for _ in range(64):
+                    block = np.empty(64 * 2**20, dtype=np.uint8)
+                    block[::4096] = 1  # touch every page: resident, not just reserved
+                    blocks.append(block)
+                    time.sleep(0.005)
+            return pb.make("astar").plan(grid, start, goal)
 
 
     class Slow(pb.Planner):

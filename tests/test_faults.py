@@ -132,3 +132,29 @@ def test_a_broken_plugin_is_one_warning_and_everything_else_works(tmp_path):
     assert len(lines) == 1, res.stderr
     assert "pb_no_such_module:Planner" in lines[0] and "ModuleNotFoundError" in lines[0]
     assert set(load_sweep(out)["status"]) == {"ok"}
+
+
+def test_a_planner_past_the_memory_limit_is_a_memory_row_and_the_sweep_goes_on(tmp_path,
+                                                                               plugin_env):
+    import numpy as np
+
+    sweep = tmp_path / "sweep"
+    res = pathbench_cli("-m", "planner=pb_memory_hog,astar", "env=env1", "runner.trials=6",
+                        "runner.progress=false", "runner.memory_limit_mb=1024",
+                        f"hydra.sweep.dir={sweep}", cwd=tmp_path, env=plugin_env)
+    assert res.returncode == 0, res.stderr[-3000:]
+    trials = load_sweep(sweep)
+    hog = trials[trials["planner"] == "pb_memory_hog"]
+    hogging = {s for s in hog["seed"] if int(np.random.default_rng(s).integers(2)) == 0}
+    memory, ok = hog[hog["status"] == "memory"], hog[hog["status"] == "ok"]
+    assert set(memory["seed"]) == hogging and set(ok["seed"]) == set(hog["seed"]) - hogging
+    assert len(memory) and len(ok) and len(memory) + len(ok) == len(hog) == 6
+    assert all("above runner.memory_limit_mb = 1024; its worker was ended" in e
+               for e in memory["error"])
+    assert ((memory["peak_rss_mb"] > 1024) & (memory["peak_rss_mb"] < 4096)).all()
+    assert ((ok["peak_rss_mb"] > 0) & (ok["peak_rss_mb"] < 1024)).all()
+    first_memory = pd.to_datetime(memory["started_at"]).min()
+    assert (pd.to_datetime(ok["started_at"]) > first_memory).any()  # trials after it passed
+    assert set(trials.loc[trials["planner"] == "astar", "status"]) == {"ok"}
+    summary = pd.read_csv(sweep / "summary.csv").set_index("planner")
+    assert summary.loc["pb_memory_hog", "failures"] == f"memory {len(memory)}"

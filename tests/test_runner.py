@@ -261,3 +261,38 @@ def test_the_started_at_text_is_datetimes_isoformat(monkeypatch):
     before = datetime.now(timezone.utc)
     now = datetime.fromisoformat(trial.utc_now_iso())
     assert before - timedelta(milliseconds=1) <= now <= datetime.now(timezone.utc)
+
+
+class Allocates(pb.Planner):
+    """Test planner: A*'s path after touching every page of ``MIB`` MiB (freed on return)."""
+
+    MIB = 0
+
+    def _plan(self, grid, start, goal, rng):
+        block = np.empty(self.MIB * 2**20, dtype=np.uint8)
+        block[::4096] = 1
+        return pb.make("astar").plan(grid, start, goal)
+
+
+class Allocates40(Allocates):
+    MIB = 40
+
+
+class Allocates400(Allocates):
+    MIB = 400
+
+
+@pytest.mark.parametrize("backend", ["local", "sequential"])
+def test_peak_rss_is_positive_and_grows_with_what_the_planner_allocates(backend):
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        pytest.skip("the per-trial high-water mark needs Linux's /proc/self/clear_refs")
+    peaks = {}
+    for cls in (Allocates400, Allocates40):  # the same workers (or process), the big one first
+        records = run_trials(expand_trials(cls, {}, TINY_ENV, trials=2), backend=backend)
+        assert {r["status"] for r in records} == {"ok"}
+        peaks[cls.MIB] = [r["peak_rss_mb"] for r in records]
+    assert all(p > 40 for p in peaks[40])
+    # 360 MiB more on every trial, and the mark is reset before each plan: no carry-over
+    assert min(peaks[400]) - max(peaks[40]) > 300

@@ -69,13 +69,23 @@ def test_generator_params_must_be_complete():
         check_job(cfg)
 
 
-def test_memory_grows_with_workers_and_is_refused_past_the_bound():
+def test_a_job_whose_process_is_estimated_past_the_memory_limit_is_refused():
     cfg = _job("env=random", "env.params.width=2048", "env.params.height=2048",
-               "runner.n_jobs=2", "runner.max_memory_gb=2")
-    with pytest.raises(ConfigError, match=r"above runner.max_memory_gb = 2: .* x 3 processes"):
-        check_job(cfg)  # 4 M cells x 256 bytes in the job and each of 2 workers: 3 GiB
-    cfg["runner"]["backend"] = "sequential"  # no worker processes: the job alone, 1 GiB
+               "runner.memory_limit_mb=1024")
+    with pytest.raises(ConfigError, match=r"about 1\.0 GiB, above runner.memory_limit_mb = "
+                                          r"1024 \(MiB, for any one process\)"):
+        check_job(cfg)  # 4 M cells x (256 + 1) bytes, and the records
+    cfg["runner"]["memory_limit_mb"] = 1200
     check_job(cfg)
+    cfg["runner"]["memory_limit_mb"] = None  # no limit
+    check_job(cfg)
+
+
+def test_the_old_memory_setting_names_the_one_that_replaced_it():
+    cfg = _job("runner.max_memory_gb=8")
+    with pytest.raises(ConfigError, match=r"runner.max_memory_gb = 8: this setting was replaced "
+                                          r"by runner.memory_limit_mb"):
+        check_job(cfg)
 
 
 @pytest.mark.parametrize(("generator", "args"), [

@@ -9,5 +9,8 @@ save_paths: true         # keep each path (path_x, path_y) in trials.parquet, fo
 anyangle_reference: true # compute the exact any-angle optimum (maps up to 128 x 128)
 progress: true           # progress bar over trials (shown on a terminal only)
 timing: shared           # shared: jobs run side by side | isolated: timed jobs one at a time, 1 worker (publishable times)
-max_memory_gb: 8         # refuse a job whose memory estimate (maps x workers, trials x records;
-                         #   pathbench/settings/memory.py) is above this many GiB
+memory_limit_mb: 8192    # the most resident memory (MiB) one process may hold (null: no limit):
+                         #   a worker over it during a trial is ended, the trial's row has status
+                         #   memory (backend=local); a job whose own process is estimated above
+                         #   it (maps, records; pathbench/settings/memory.py) is refused
+max_memory_gb: null      # replaced by memory_limit_mb; setting it is an error that says so

@@ -51,6 +51,7 @@ METRICS: dict[str, Metric] = {m.name: m for m in (
            100.0, failure="constant", fmt=".2f"),
     Metric("time_s", "time_s", "Time", "ms", 1000.0, failure="time_limit"),
     Metric("cpu_time_s", "cpu_time_s", "CPU time", "ms", 1000.0, failure="time_limit"),
+    Metric("peak_rss_mb", "peak_rss_mb", "Peak memory (worker resident set)", "MiB", fmt=".1f"),
     Metric("expansions", "expansions", "Expansions", fmt=".1f"),
     Metric("iterations", "iterations", "Iterations", fmt=".1f"),
     Metric("local_f", "local_f", "Local f (eq 9, the local planner's objective)", fmt=".3f"),

@@ -118,9 +118,9 @@ def plain(cfg: DictConfig) -> dict[str, Any]:
 def check_command_line(config_dir: Path, argv: list[str]) -> int:
     """Check every job of ``pathbench ARGV``; returns how many were checked."""
     n = 0
-    for cfg, concurrent, where in job_configs(config_dir, argv):
+    for cfg, _concurrent, where in job_configs(config_dir, argv):
         try:
-            check_job(plain(cfg), concurrent_jobs=concurrent)
+            check_job(plain(cfg))
         except PathbenchError as exc:
             if not where:
                 raise

@@ -10,7 +10,7 @@ from pathbench.settings import checks
 from pathbench.settings.env import EnvSettings, check_env
 from pathbench.settings.memory import check_memory
 from pathbench.settings.planner import PlannerSettings, check_planner
-from pathbench.settings.runner import RunnerSettings, check_runner, inner_jobs
+from pathbench.settings.runner import RunnerSettings, check_runner
 
 # global_planner: the global stage every pipeline planner reads (conf/experiment/paper_dynamic)
 TOP_KEYS = ("planner", "env", "runner", "seed", "smooth", "global_planner")
@@ -28,9 +28,9 @@ class JobSettings:
     smooth: str
 
 
-def check_job(cfg: Mapping[str, Any], concurrent_jobs: int = 1) -> JobSettings:
+def check_job(cfg: Mapping[str, Any]) -> JobSettings:
     """Check every key of a resolved job config (a plain mapping, without ``hydra``), and the
-    memory the job would take when ``concurrent_jobs`` jobs share the cores.
+    memory the job's process would take (``runner.memory_limit_mb``).
 
     Raises a ConfigError (or another PathbenchError) whose one-line message names the key,
     the value and what is allowed.
@@ -44,11 +44,5 @@ def check_job(cfg: Mapping[str, Any], concurrent_jobs: int = 1) -> JobSettings:
         planner=check_planner(cfg["planner"]), env=env, runner=runner,
         seed=checks.integer("seed", cfg.get("seed", 0), low=0),
         smooth=checks.choice("smooth", cfg.get("smooth", "none"), SMOOTHING))
-    check_memory(env, runner, _worker_processes(runner, concurrent_jobs))
+    check_memory(env, runner)
     return job
-
-
-def _worker_processes(runner: RunnerSettings, concurrent_jobs: int) -> int:
-    """Local processes that run this job's trials besides the job's own (0: it runs them)."""
-    n = inner_jobs(runner.n_jobs, concurrent_jobs)
-    return 0 if runner.backend in ("sequential", "dask") else n  # local: always a pool

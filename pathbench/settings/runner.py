@@ -14,7 +14,8 @@ from pathbench.settings import checks
 BACKENDS = ("local", "sequential", "dask")  # local: supervised worker processes (pool.py)
 TIMING_MODES = ("shared", "isolated")  # pathbench/app.py: isolated = timed jobs one at a time
 KEYS = ("trials", "n_jobs", "backend", "scheduler", "timeout_s", "warmup_timeout_s", "save_paths",
-        "anyangle_reference", "progress", "max_memory_gb", "timing")
+        "anyangle_reference", "progress", "memory_limit_mb", "timing")
+RENAMED = {"max_memory_gb": "memory_limit_mb"}  # old key -> the key that replaced it
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,7 @@ class RunnerSettings:
     save_paths: bool
     anyangle_reference: bool
     progress: bool
-    max_memory_gb: float
+    memory_limit_mb: float | None  # the most one process may hold (MiB); None: no limit
     timing: str
 
 
@@ -69,9 +70,28 @@ def _scheduler(backend: str, value: Any) -> str | None:
     return value
 
 
+def _memory_limit(value: Any) -> float | None:
+    if value is None:
+        return None
+    return checks.number("runner.memory_limit_mb", value, low=0.0, low_open=True, unit=" of MiB")
+
+
+def _refuse_renamed(block: Mapping[str, Any]) -> None:
+    """A renamed key set to anything (conf/runner/local.yaml keeps it null) is an error
+    naming the key that replaced it."""
+    for old, new in RENAMED.items():
+        if block.get(old) is not None:
+            raise ConfigError(
+                f"runner.{old} = {block[old]!r}: this setting was replaced by runner.{new} "
+                f"(MiB, the most any one process of the job may hold: a worker over it "
+                f"during a trial is ended and the trial recorded as status memory); set "
+                f"runner.{new} instead, e.g. runner.{new}=8192")
+
+
 def check_runner(block: Mapping[str, Any]) -> RunnerSettings:
     """The ``runner:`` block, every key checked; unknown keys are an error."""
-    checks.known_keys("runner", block, KEYS)
+    _refuse_renamed(block)
+    checks.known_keys("runner", {k: v for k, v in block.items() if k not in RENAMED}, KEYS)
     backend = checks.choice("runner.backend", block.get("backend", "local"), BACKENDS)
     return RunnerSettings(
         trials=checks.integer("runner.trials", block.get("trials"), low=1),
@@ -84,8 +104,7 @@ def check_runner(block: Mapping[str, Any]) -> RunnerSettings:
         anyangle_reference=checks.boolean("runner.anyangle_reference",
                                           block.get("anyangle_reference", True)),
         progress=checks.boolean("runner.progress", block.get("progress", True)),
-        max_memory_gb=checks.number("runner.max_memory_gb", block.get("max_memory_gb", 8.0),
-                                    low=0.0, low_open=True, unit=" of GiB"),
+        memory_limit_mb=_memory_limit(block.get("memory_limit_mb", 8192)),
         timing=checks.choice("runner.timing", block.get("timing", "shared"), TIMING_MODES),
     )
 
