@@ -235,9 +235,12 @@ def test_a_planner_class_travels_to_a_worker_once_and_warms_once():
 
     import cloudpickle
 
+    class Fresh(RandomDetour):  # a class no worker kept from an earlier test has met
+        pass
+
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
-        specs = expand_trials(RandomDetour, {}, TINY_ENV, trials=150)
+        specs = expand_trials(Fresh, {}, TINY_ENV, trials=150)
         records = run_trials(specs, n_jobs=1)
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
