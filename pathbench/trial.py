@@ -142,15 +142,15 @@ def _time_limit(seconds: float | None, what: str = "trial") -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
-_environments: dict[str, Environment] = {}
+_last_env: list[Any] = [None, None]  # (env JSON, env) of the last trial: a job's trials share it
 
 
 def _environment(env_json: str) -> Environment:
-    """This worker's env for a spec's (canonical) env JSON, parsed and built once."""
-    env = _environments.get(env_json)
-    if env is None:
-        env = _environments[env_json] = build_environment(json.loads(env_json))
-    return env
+    """The env of a spec's (canonical) env JSON: the last trial's when it is the same, else
+    from ``build_environment`` (whose own cache is bounded)."""
+    if _last_env[0] != env_json:
+        _last_env[:] = [env_json, build_environment(json.loads(env_json))]
+    return _last_env[1]
 
 
 _EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
