@@ -3,10 +3,15 @@
 The parent owns every worker. It hands a worker a chunk of trials over a pipe, reads from a
 small page of memory shared with it which trial it runs, in which phase (warm-up or
 planning) and since when, and kills a worker whose trial runs past ``timeout_s`` plus
-``GRACE_S`` (or whose warm-up runs past the warm-up limit). A worker that exits is pinned to
+``GRACE_S`` (or whose warm-up runs past the warm-up limit), or whose resident memory, read
+every ``MEMORY_EVERY_S`` while it runs a trial, is above ``runner.memory_limit_mb`` (that
+trial's row: status ``memory``, with the memory read). A worker that exits is pinned to
 the trial it was running, which is recorded as ``crashed``; the unfinished rest of its
 chunk goes back in the queue and a fresh worker takes its place. Records come back
-batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs.
+batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs. A chunk is
+sized to about ``CHUNK_S`` of work once trials have been timed, so cheap trials cost few
+round trips; a planner class travels to each worker once (cloudpickle), not with every
+chunk.
 
 Workers are plain interpreters started with ``subprocess`` (not ``multiprocessing``, which
 cannot start children from inside the loky worker that runs a job of a Hydra multirun).
@@ -17,7 +22,9 @@ warm workers.
 from __future__ import annotations
 
 import atexit
+import dataclasses
 import mmap
+import operator
 import os
 import pickle
 import signal
@@ -33,11 +40,15 @@ from typing import Any
 
 import cloudpickle
 
+from pathbench.peak_memory import resident_mb
 from pathbench.trial import TrialSpec, base_record
 
 GRACE_S = 1.0  # past timeout_s, the time the in-worker limit gets to report before the kill
 SEND_EVERY_S = 0.2  # a worker sends the records it holds at least this often
-MAX_CHUNK = 64
+CHUNK_S = 0.5  # once trials are timed, a chunk holds about this many seconds of them
+FIRST_CHUNK = 64  # at most this many trials before any was timed
+MAX_CHUNK = 4096
+MEMORY_EVERY_S = 0.05  # with a memory limit: how often a busy worker's resident memory is read
 _POLL_S = 0.25
 
 # The shared page: (sequence, phase, index in chunk, monotonic start); a seqlock, the
@@ -72,6 +83,39 @@ class _State:
         return phase, int(index), start
 
 
+_FIELDS = tuple(f.name for f in dataclasses.fields(TrialSpec))
+_CLASS = _FIELDS.index("planner_cls")
+_fields_of = operator.attrgetter(*_FIELDS)
+
+
+def _pack(chunk: list[TrialSpec], sent: dict[type, int]) -> bytes:
+    """A chunk as rows of field values (cheap to pickle), each planner class replaced by its
+    number in the worker's class table; classes the worker does not hold yet travel beside
+    the rows (cloudpickle, so a class defined in a script or test still arrives)."""
+    new: dict[int, bytes] = {}
+    rows = []
+    for spec in chunk:
+        row = list(_fields_of(spec))
+        cls = row[_CLASS]
+        if cls not in sent:
+            sent[cls] = len(sent)
+            new[sent[cls]] = cloudpickle.dumps(cls, protocol=pickle.HIGHEST_PROTOCOL)
+        row[_CLASS] = sent[cls]
+        rows.append(row)
+    return pickle.dumps((new, rows), protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def _unpack(data: bytes, classes: dict[int, type]) -> list[TrialSpec]:
+    """The worker's side of ``_pack``; ``classes`` is its class table, extended here."""
+    new, rows = pickle.loads(data)
+    classes.update((k, cloudpickle.loads(v)) for k, v in new.items())
+    chunk = []
+    for row in rows:
+        row[_CLASS] = classes[row[_CLASS]]
+        chunk.append(TrialSpec(*row))
+    return chunk
+
+
 class _Worker:
     """The parent's handle on one worker process and the chunk it was given."""
 
@@ -92,13 +136,16 @@ class _Worker:
         page.close()
         self.chunk: list[TrialSpec] = []
         self.unreported: set[int] = set()
+        self.assigned_at = 0.0
+        self.classes: dict[type, int] = {}  # planner classes this worker holds -> their ids
 
     def alive(self) -> bool:
         return self.proc.poll() is None
 
     def assign(self, chunk: list[TrialSpec]) -> None:
         self.chunk, self.unreported = chunk, set(range(len(chunk)))
-        self.tasks.send_bytes(cloudpickle.dumps(chunk, protocol=pickle.HIGHEST_PROTOCOL))
+        self.assigned_at = time.monotonic()
+        self.tasks.send_bytes(_pack(chunk, self.classes))
 
     def end(self) -> int:
         """Kill the process (if still running), reap it; returns its exit code."""
@@ -134,19 +181,23 @@ def _died(code: int) -> str:
     return f"exited with code {code}"
 
 
-def _chunk_size(queued: int, n_workers: int) -> int:
-    return max(1, min(MAX_CHUNK, queued // (4 * n_workers)))
+def _chunk_size(queued: int, n_workers: int, trial_s: float | None) -> int:
+    """A quarter of each worker's share of the queue, at most ``CHUNK_S`` of trials that
+    take ``trial_s`` each (``FIRST_CHUNK`` trials while none was timed)."""
+    most = FIRST_CHUNK if trial_s is None else CHUNK_S / max(trial_s, 1e-9)
+    return max(1, min(MAX_CHUNK, int(most), queued // (4 * n_workers)))
 
 
 def run_supervised(specs: list[TrialSpec], n_workers: int,
                    deliver: Callable[[list[dict[str, Any]]], None],
-                   warmup_timeout_s: float | None) -> None:
+                   warmup_timeout_s: float | None, memory_limit_mb: float | None = None) -> None:
     """Run ``specs`` on ``n_workers`` supervised processes; ``deliver`` gets each batch of
     records. Every spec ends as exactly one record, whatever its planner does."""
     queue: deque[TrialSpec] = deque(specs)
     alone: deque[TrialSpec] = deque()  # unfinished when a worker died between trials
     # (planner, params, env) whose warm-up hung or killed its worker -> (status, error)
     broken: dict[tuple[type, str, str], tuple[str, str]] = {}
+    pace: list[float] = []  # seconds per trial of the last chunk a worker finished
 
     def config(spec: TrialSpec) -> tuple[type, str, str]:
         return spec.planner_cls, spec.params_json, spec.env_json
@@ -173,11 +224,14 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         else:
             w.end()
 
-    def retire(w: _Worker, records: list[dict[str, Any]], blame: int | None) -> None:
-        """Take ``w`` out; requeue its unfinished trials except ``blame``, whose record is given."""
+    def retire(w: _Worker, records: list[dict[str, Any]], blame: int | None,
+               known: bool = False) -> None:
+        """Take ``w`` out; requeue its unfinished trials except ``blame``, whose record is
+        given. Unless ``known`` (the worker said why it left), a death with no trial to
+        blame makes every unfinished trial a suspect, to be run alone."""
         workers.remove(w)
         rest = [w.chunk[i] for i in sorted(w.unreported) if i != blame]
-        suspects = blame is None and len(rest) > 1  # nothing says which one killed it
+        suspects = blame is None and not known and len(rest) > 1
         (alone if suspects else queue).extendleft(reversed(rest))
         deliver(records)
 
@@ -207,10 +261,11 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         w.unreported.difference_update(i for i, _ in batch)
         deliver([rec for _, rec in batch])
         if note == DONE:
+            pace[:] = [(time.monotonic() - w.assigned_at) / len(w.chunk)]
             w.chunk, w.unreported = [], set()
         elif note == RETIRE:  # it timed out in Python and leaves (no half-compiled state kept)
             w.end()
-            retire(w, [], None)
+            retire(w, [], None, known=True)
             return False
         return True
 
@@ -239,10 +294,32 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         retire(w, [base_record(spec, "timeout", f"{what}; its worker was ended")], index)
         return 0.0
 
+    def check_memory(w: _Worker, limit: float) -> None:
+        """End ``w`` if it holds more than ``limit`` MiB while it runs a trial."""
+        seen = w.state.read()
+        if seen is None or seen[0] == IDLE or seen[1] not in w.unreported:
+            return
+        rss = resident_mb(w.proc.pid)
+        if not rss > limit:  # NaN: it just exited (on_exit records it) or no /proc
+            return
+        phase, index, _ = seen
+        spec = w.chunk[index]
+        what = (f"{_DOING[phase]}: the worker's resident memory reached {rss:.0f} MiB, above "
+                f"runner.memory_limit_mb = {limit:g}")
+        w.end()
+        if phase == WARMUP:
+            broken[config(spec)] = ("memory", f"{what} on an earlier trial of this planner "
+                                              "config on this env")
+        record = base_record(spec, "memory", f"{what}; its worker was ended")
+        record["peak_rss_mb"] = rss
+        retire(w, [record], index)
+
+    next_memory_check = 0.0
     try:
         while queue or alone or any(w.chunk for w in workers):
             for w in [w for w in workers if not w.chunk] + [None] * (n_workers - len(workers)):
-                chunk = take(1 if alone else _chunk_size(len(queue), n_workers))
+                chunk = take(1 if alone else _chunk_size(len(queue), n_workers,
+                                                         pace[0] if pace else None))
                 if not chunk:
                     break
                 if w is None:
@@ -255,6 +332,12 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
             busy = [w for w in workers if w.chunk]
             now = time.monotonic()
             pause = min([_POLL_S, *(check_limits(w, now) for w in list(busy))])
+            if memory_limit_mb is not None:
+                if now >= next_memory_check:
+                    for w in [w for w in workers if w.chunk]:
+                        check_memory(w, memory_limit_mb)
+                    next_memory_check = now + MEMORY_EVERY_S
+                pause = min(pause, MEMORY_EVERY_S)
             busy = [w for w in workers if w.chunk]
             for conn in wait([w.results for w in busy], timeout=max(0.0, pause)):
                 w = next(w for w in busy if w.results is conn)
@@ -294,9 +377,10 @@ def worker_main(task_fd: int, result_fd: int, page_fd: int, parent: int) -> None
     def send(batch: list, note: str) -> None:
         results.send_bytes(pickle.dumps((batch, note), protocol=pickle.HIGHEST_PROTOCOL))
 
+    classes: dict[int, type] = {}
     while True:
         try:
-            chunk = pickle.loads(tasks.recv_bytes())
+            chunk = _unpack(tasks.recv_bytes(), classes)
         except EOFError:
             return
         batch: list[tuple[int, dict[str, Any]]] = []

@@ -2,8 +2,10 @@
 
 ``run_trial`` never raises: an exception (or a planner's ``sys.exit``) becomes a record with
 status ``error``, planning past its time limit one with status ``timeout``; warm-up is
-outside the limit. Faults that end or freeze the process are the supervised pool's to
-record (pathbench/pool.py). On a dynamic env the planner navigates a
+outside the limit. ``peak_rss_mb`` is the process's peak resident memory over the planning
+call (pathbench/peak_memory.py). Faults that end or freeze the process, or take more
+memory than ``runner.memory_limit_mb``, are the supervised pool's to record
+(pathbench/pool.py). On a dynamic env the planner navigates a
 world seeded by the trial's env seed (``pathbench.dynamic.navigate``) and the record
 judges the path it travelled.
 """
@@ -18,12 +20,13 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from datetime import datetime, timezone
+from datetime import datetime, timedelta, timezone
 from typing import Any
 
 import numpy as np
 
-from pathbench.envs import build_environment
+from pathbench.envs import Environment, build_environment
+from pathbench.peak_memory import PeakRSS
 from pathbench.planners.base import Planner, PlanResult
 
 
@@ -79,6 +82,8 @@ def _planner_for(spec: TrialSpec) -> tuple[Planner, float]:
     return planner, time.perf_counter() - t0
 
 
+_memory = PeakRSS()  # the process's peak resident memory over each planning call
+
 _dynamic_warm: list[bool] = []
 
 
@@ -97,11 +102,15 @@ def _warm_dynamic() -> float:
 _warm_queries: set[tuple[type[Planner], str, str]] = set()
 
 
+def _warm_key(spec: TrialSpec, query: Any) -> tuple[type[Planner], str, str]:
+    return spec.planner_cls, spec.params_json, query.grid.id
+
+
 def _warm_query(spec: TrialSpec, planner: Planner, query: Any) -> float:
     """Plan the trial's query once, untimed, the first time this worker meets its (planner,
     map): what a first call pays on a new map (workspaces sized to the map, caches, JIT paths
     the tiny warm-up query missed) is never a trial's time. Returns the seconds paid."""
-    key = (spec.planner_cls, spec.params_json, query.grid.id)
+    key = _warm_key(spec, query)
     if key in _warm_queries:
         return 0.0
     t0 = time.perf_counter()
@@ -135,6 +144,31 @@ def _time_limit(seconds: float | None, what: str = "trial") -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+_last_env: list[Any] = [None, None]  # (env JSON, env) of the last trial: a job's trials share it
+
+
+def _environment(env_json: str) -> Environment:
+    """The env of a spec's (canonical) env JSON: the last trial's when it is the same, else
+    from ``build_environment`` (whose own cache is bounded)."""
+    if _last_env[0] != env_json:
+        _last_env[:] = [env_json, build_environment(json.loads(env_json))]
+    return _last_env[1]
+
+
+_EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
+_second: list[Any] = [None, ""]  # the last whole second formatted, and its text
+
+
+def utc_now_iso() -> str:
+    """``datetime.now(timezone.utc).isoformat(timespec="milliseconds")``, the same text (the
+    clock read in nanoseconds, floored to milliseconds as datetime floors it), with the
+    date and time of day formatted once per second."""
+    seconds, nanos = divmod(time.time_ns(), 1_000_000_000)
+    if seconds != _second[0]:
+        _second[:] = [seconds, (_EPOCH + timedelta(seconds=seconds)).isoformat()[:19]]
+    return f"{_second[1]}.{nanos // 1_000_000:03d}+00:00"
+
+
 def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]:
     """The identity columns of a trial's record (provenance is in the job's manifest, by
     ``run``)."""
@@ -146,7 +180,7 @@ def base_record(spec: TrialSpec, status: str, error: str = "") -> dict[str, Any]
         "length": math.inf, "optimal_length": spec.optimal_length,
         "optimal_anyangle": spec.optimal_anyangle, "movement": spec.planner_cls.movement,
         "run": spec.run,
-        "started_at": datetime.now(timezone.utc).isoformat(timespec="milliseconds"),
+        "started_at": utc_now_iso(),
     }
 
 
@@ -178,9 +212,9 @@ def _outcome(record: dict[str, Any], spec: TrialSpec, grid: Any, res: PlanResult
     record.update(status=res.status, success=bool(res.success), length=float(res.length),
                   movement=res.info.get("movement", record["movement"]),
                   expansions=int(res.expansions), iterations=int(res.iterations),
-                  info=json.dumps(res.info, default=_json_default, sort_keys=True))
+                  info=_INFO_JSON.encode(res.info))
     if res.convergence is not None:
-        record["convergence"] = [float(v) for v in np.asarray(res.convergence)]
+        record["convergence"] = np.asarray(res.convergence, dtype=float).tolist()
     if res.success:
         record.update(compute_metrics(grid, res.path))
         record["suboptimality"] = res.length / spec.optimal_length - 1.0
@@ -196,6 +230,10 @@ def _json_default(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     return str(value)
+
+
+# json.dumps(info, default=_json_default, sort_keys=True), without building an encoder per call
+_INFO_JSON = json.JSONEncoder(default=_json_default, sort_keys=True)
 
 
 def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: Any,
@@ -229,7 +267,7 @@ def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: 
                   waits=int(travel.waits), travel_f=j.travel_f, travel_f1=j.travel_f1,
                   travel_f2=j.travel_f2, min_clearance_dynamic=j.min_clearance_dynamic,
                   expansions=int(travel.expansions), iterations=int(travel.iterations),
-                  info=json.dumps(info, default=_json_default, sort_keys=True))
+                  info=_INFO_JSON.encode(info))
     if travel.local is not None:
         local_f, local_f1, local_f2 = travel.local.means()
         record.update(local_solves=travel.local.solves,
@@ -238,7 +276,7 @@ def _travel_outcome(record: dict[str, Any], spec: TrialSpec, world: Any, query: 
     if travel.replan_expansions:
         record["expansions_per_replan"] = float(np.mean(travel.replan_expansions))
     if travel.convergence is not None:
-        record["convergence"] = [float(v) for v in np.asarray(travel.convergence)]
+        record["convergence"] = np.asarray(travel.convergence, dtype=float).tolist()
     if arrived:
         record.update(compute_metrics(query.grid, travel.points))
         record["suboptimality"] = j.length / spec.optimal_length - 1.0
@@ -269,7 +307,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
     record = base_record(spec, "error")
     try:
         mark("warmup")
-        env = build_environment(json.loads(spec.env_json))
+        env = _environment(spec.env_json)
         query = env.queries[spec.query_index]
         record.update(env_kind=env.kind, map_id=query.grid.id, bucket=query.bucket)
         rng = np.random.default_rng(spec.seed)
@@ -282,12 +320,13 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
         planner, record["compile_s"] = _planner_for(spec)
         if world is not None:
             record["compile_s"] += _warm_dynamic()
-        else:
+        elif _warm_key(spec, query) not in _warm_queries:
             mark("first_plan")
             with _time_limit(spec.timeout_s, "the untimed first plan of this map (warm-up)"):
                 record["compile_s"] += _warm_query(spec, planner, query)
         mark("plan")
         with _time_limit(spec.timeout_s):
+            _memory.reset()
             t0, c0 = time.perf_counter(), time.thread_time()
             if world is not None:  # planning, sensing and re-planning: the total compute time
                 from pathbench.dynamic import navigate
@@ -300,6 +339,7 @@ def run_trial(spec: TrialSpec, mark: Callable[[str], None] | None = None,
                     res = _smooth(query.grid, res)
             record["time_s"] = time.perf_counter() - t0
             record["cpu_time_s"] = time.thread_time() - c0
+            record["peak_rss_mb"] = _memory.peak_mb()
         if world is not None:
             _travel_outcome(record, spec, world, query, res)
             return record
