@@ -129,7 +129,7 @@ def help_text() -> str:
         "  hydra/launcher: joblib (default; a sweep's jobs side by side), slurm", "",
         "settings (KEY=VALUE), each checked before the first trial:",
         "  seed=INT (>= 0)   smooth=none|bspline   runner.trials=INT (>= 1)",
-        "  runner.n_jobs=auto|INT   runner.timeout_s=SECONDS|null   runner.max_memory_gb=GIB",
+        "  runner.n_jobs=auto|INT   runner.timeout_s=SECONDS|null   runner.memory_limit_mb=MIB",
         "  runner.timing=shared|isolated (isolated: timed jobs one at a time, for published times)",
         "  planner.params.NAME=VALUE   env.select.mode=all|first|buckets|sample   env.KEY=VALUE",
         "  (the keys of each option: conf/*/OPTION.yaml, or pathbench --cfg job GROUP=OPTION)", "",

@@ -2,7 +2,7 @@
 
 One module per block: ``runner`` (conf/runner), ``env`` (conf/env), ``planner``
 (conf/planner), ``job`` (the whole config: these plus ``seed`` and ``smooth``), ``memory``
-(the estimate and its bound, ``runner.max_memory_gb``), ``names`` (names that become file
+(the estimate and its bound, ``runner.memory_limit_mb``), ``names`` (names that become file
 paths) and ``compose`` (every job of a command line, composed as Hydra will, checked before
 Hydra starts). A bad value raises :class:`pathbench.errors.ConfigError` with a one-line
 message: the key, the value, what is allowed.
