@@ -96,13 +96,13 @@ def count_jobs(argv: list[str]) -> list[JobCount]:
     envs: dict[str, Any] = {}
     out = []
     jobs = job_configs(config_dir(), argv, every_job=True)
-    for num, (cfg, concurrent, where) in enumerate(jobs):
+    for num, (cfg, _concurrent, where) in enumerate(jobs):
         multirun = str(cfg.hydra.mode) == "RunMode.MULTIRUN"
         if multirun and OmegaConf.select(cfg, "hydra.sweeper._target_") != _BASIC_SWEEPER:
             raise ConfigError(f"--dry-run counts the jobs of Hydra's basic sweeper only; "
                               f"hydra.sweeper is {OmegaConf.select(cfg, 'hydra.sweeper._target_')}")
         try:  # every job's settings, as check_command_line checks them
-            check_job(plain(cfg), concurrent_jobs=concurrent)
+            check_job(plain(cfg))
         except PathbenchError as exc:
             if not where:
                 raise
