@@ -61,7 +61,7 @@ def _row(new: pd.DataFrame, old: pd.DataFrame, metric: str) -> dict:
         test, design = stats.mann_whitney(y, x), UNPAIRED
     mean_old, mean_new = mean_or_nan(x), mean_or_nan(y)
     change = 100 * (mean_new - mean_old) / mean_old if mean_old else math.nan
-    low, high = stats.bootstrap_change_ci(x, y, paired=design == PAIRED)
+    low, high = stats.change_ci(x, y, paired=design == PAIRED)
     return {"metric": metric, "unit": METRICS[metric].unit, "design": design,
             "n_old": int(x.size), "n_new": int(y.size), "mean_old": mean_old,
             "mean_new": mean_new, "change_%": change, "ci_low_%": low, "ci_high_%": high,
