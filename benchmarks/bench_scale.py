@@ -2,6 +2,19 @@
 
     PYTHONPATH=. python benchmarks/bench_scale.py [--n 1000 10000 100000] [--jobs 32]
         [--before /work/main/pathbench/results.py]
+    PYTHONPATH=. python benchmarks/bench_scale.py --real 10000 100000 1000000
+    PYTHONPATH=. python benchmarks/bench_scale.py --sweep 128 --sweep-trials 1000
+
+``--real``: N trials of ``astar`` on the paper's env1 (one 32 x 32 query, N seeded trials)
+through the real command (``pathbench planner=astar env=env1 runner.trials=N``, its
+supervised workers, the store, the summary), each N in a fresh process and folder, then the
+same command again (a resume of the complete job). Reported: run_job's time per trial, the
+share of it in the store's flushes and compaction, the parent's peak RSS when run_job ends
+and when the process ends (after the single-run summary), the resume's run_job time and the
+files it changed. ``--sweep J``: a fresh multirun of J jobs (``env=random env.n_maps=1
+env.first_seed=0..J-1``, one query each, ``--sweep-trials`` trials), every job's done-check
+timed afterwards against the complete sweep (an upper bound on what each job paid during
+the run), then the same multirun again (a no-op resume), each as a share of the fresh run.
 
 Each N runs in a fresh subprocess (so its peak RSS is its own): records of a trivial planner
 arrive in batches of 100 (as run_trials' on_records delivers them) and the store flushes every
@@ -93,6 +106,117 @@ def done_check(jobs: int, rows: int, before: str | None) -> float:
         return time.perf_counter() - start
 
 
+def _child_real(argv: list[str], report: str, summary: bool) -> None:
+    """In the child: run the pathbench command ``argv``, timing run_job and the store."""
+    import atexit
+
+    from pathbench import app, cli, results
+    from pathbench.analysis import end_of_run
+
+    out: dict = {"flush_s": 0.0}
+
+    def timed(name: str, fn):
+        def wrapper(*args, **kwargs):
+            t, cpu = time.perf_counter(), _cpu_s()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                out[name] = out.get(name, 0.0) + time.perf_counter() - t
+                if name == "run_job_s":
+                    out["rss_after_job_mb"] = _peak_rss_mb()
+                    out["run_job_cpu_s"] = _cpu_s() - cpu
+        return wrapper
+
+    if not summary:  # the single-run summary loads the whole job (pathbench.analysis)
+        end_of_run.print_summary = lambda *a, **k: None
+    app.run_job = timed("run_job_s", app.run_job)
+    results.TrialStore.flush = timed("flush_s", results.TrialStore.flush)
+    results.TrialStore.compact = timed("flush_s", results.TrialStore.compact)
+
+    def dump() -> None:
+        out["rss_at_exit_mb"] = _peak_rss_mb()
+        Path(report).write_text(json.dumps(out))
+
+    atexit.register(dump)
+    sys.argv = ["pathbench", *argv]
+    cli.main()
+
+
+def _cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _snapshot(folder: Path) -> dict[str, int]:
+    return {str(f.relative_to(folder)): f.stat().st_mtime_ns for f in folder.rglob("*")
+            if f.is_file() and ".hydra" not in f.parts and f.suffix != ".log"}
+
+
+def _run_child(argv: list[str], summary: bool = True) -> tuple[dict, float]:
+    with tempfile.NamedTemporaryFile(suffix=".json") as report:
+        start = time.perf_counter()
+        flags = [] if summary else ["--no-summary"]
+        subprocess.run([sys.executable, __file__, "--child-real", report.name, *flags, "--",
+                        *argv], check=True, capture_output=True, text=True)
+        wall = time.perf_counter() - start
+        return json.loads(Path(report.name).read_text()), wall
+
+
+def real(n: int, keep: Path | None, summary: bool) -> None:
+    """N astar trials through the real command, then a resume of the complete job."""
+    with tempfile.TemporaryDirectory(dir=keep) as tmp:
+        folder = Path(tmp) / "run"
+        argv = ["planner=astar", "env=env1", f"runner.trials={n}", "runner.progress=false",
+                f"hydra.run.dir={folder}"]
+        fresh, _ = _run_child(argv, summary)
+        before = _snapshot(folder)
+        again, _ = _run_child(argv, summary)
+        changed = sorted(k for k, v in _snapshot(folder).items() if before.get(k) != v)
+        print(f"real N={n:>9,d}: {1e6 * fresh['run_job_s'] / n:8.1f} us/trial "
+              f"({1e6 * fresh['run_job_cpu_s'] / n:6.1f} us parent CPU), flush share "
+              f"{100 * fresh['flush_s'] / fresh['run_job_s']:5.1f} %, peak RSS "
+              f"{fresh['rss_after_job_mb']:6.0f} MB (job) {fresh['rss_at_exit_mb']:6.0f} MB "
+              f"(at exit{'' if summary else ', no summary'}); resume: run_job "
+              f"{again['run_job_s']:6.2f} s, peak RSS "
+              f"{again['rss_at_exit_mb']:5.0f} MB, changed: {', '.join(changed) or 'nothing'}",
+              flush=True)
+
+
+def sweep(jobs: int, trials: int, keep: Path | None) -> None:
+    """A fresh J-job multirun, its done-checks, and a no-op resume of it."""
+    from pathbench.app import _recorded_elsewhere
+    from pathbench.manifest import read_identity
+    from pathbench.results import TrialStore
+
+    with tempfile.TemporaryDirectory(dir=keep) as tmp:
+        root = Path(tmp) / "sweep"
+        argv = ["-m", "planner=astar", "env=random", "env.n_maps=1",
+                f"env.first_seed=range(0,{jobs})", f"runner.trials={trials}",
+                "runner.progress=false", f"hydra.sweep.dir={root}"]
+        fresh, fresh_wall = _run_child(argv)
+        folders = sorted(m.parent for m in root.glob("*/manifest.json"))
+        assert len(folders) == jobs, (len(folders), jobs)
+        checks = []
+        for folder in folders:
+            t = time.perf_counter()
+            with TrialStore(folder) as store:
+                store.keys()
+                _recorded_elsewhere(root, folder, read_identity(folder)["config_id"])
+            checks.append(time.perf_counter() - t)
+        before = _snapshot(root)
+        again, again_wall = _run_child(argv)
+        changed = sorted(k for k, v in _snapshot(root).items() if before.get(k) != v)
+        print(f"sweep {jobs} jobs x {trials} trials: fresh {fresh_wall:7.1f} s; done-checks "
+              f"{sum(checks):6.2f} s in all ({100 * sum(checks) / fresh_wall:4.1f} %, median "
+              f"{1e3 * statistics.median(checks):5.1f} ms per job); no-op resume "
+              f"{again_wall:6.1f} s ({100 * again_wall / fresh_wall:4.1f} %), changed: "
+              f"{', '.join(changed) or 'nothing'}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, nargs="+", default=[1000, 10_000, 100_000])
@@ -100,8 +224,25 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=32)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--before", help="another results.py to compare (main's TrialStore)")
+    parser.add_argument("--real", type=int, nargs="+", help="N: trials through the real command")
+    parser.add_argument("--sweep", type=int, help="J: a multirun of J jobs, and its resume")
+    parser.add_argument("--sweep-trials", type=int, default=1000)
+    parser.add_argument("--keep", type=Path, help="folder for the runs' temp folders")
+    parser.add_argument("--no-summary", action="store_true",
+                        help="--real: skip the single-run summary (it loads the whole job)")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--child-real", help=argparse.SUPPRESS)
+    parser.add_argument("argv", nargs="*", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.child_real is not None:
+        _child_real(args.argv, args.child_real, not args.no_summary)
+        return
+    if args.real or args.sweep:
+        for n in args.real or []:
+            real(n, args.keep, not args.no_summary)
+        if args.sweep:
+            sweep(args.sweep, args.sweep_trials, args.keep)
+        return
     if args.child is not None:
         print(json.dumps(one_job(args.child, args.flush_rows, args.before)))
         return

@@ -11,26 +11,30 @@ import os
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import replace
+from itertools import islice
 from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from pathbench.manifest import read_identity
 from pathbench.planners.registry import planner_class
 from pathbench.results import (
-    KEY,
     MANIFEST_FILE,
     TRIALS_FILE,
     SchemaVersionError,
     TrialStore,
-    done_keys,
     is_job_folder,
-    read_trials,
+    resume_keys,
 )
-from pathbench.runner import WARMUP_TIMEOUT_S, expand_trials, run_trials
+from pathbench.resume_keys import ResumeKeys
+from pathbench.runner import WARMUP_TIMEOUT_S, JobTrials, run_trials
 from pathbench.settings import check_job
 from pathbench.settings.runner import inner_jobs
+
+# Trials handed to the runner at a time: the parent holds this many specs (and their records
+# until they are delivered), not the job's; workers stay warm from one window to the next.
+SPEC_WINDOW = 5_000
 
 
 def _concurrent_jobs() -> int:
@@ -91,55 +95,58 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
         return None
     run = cfg.runner
     timing = str(run.get("timing", "shared"))  # checked by pathbench.settings.runner
-    specs = expand_trials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
-                          timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
-                          compute_anyangle=bool(run.anyangle_reference),
-                          smooth=str(cfg.get("smooth", "none")),
-                          label=str(cfg.planner.get("label") or cls.name))
+    job = JobTrials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
+                    timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
+                    compute_anyangle=bool(run.anyangle_reference),
+                    smooth=str(cfg.get("smooth", "none")),
+                    label=str(cfg.planner.get("label") or cls.name))
     out_dir.mkdir(parents=True, exist_ok=True)
     resolved = out_dir / "resolved_config.yaml"
     text = OmegaConf.to_yaml(cfg, resolve=True)
     if not resolved.exists() or resolved.read_text() != text:
         resolved.write_text(text)
-    write_job_manifest(out_dir, env_cfg, resolved_cfg, specs)
-    label = f"{cfg.planner.get('label') or cls.name}@{specs[0].env}"
+    write_job_manifest(out_dir, env_cfg, resolved_cfg, job)
+    label = f"{job.label}@{job.env_key}"
     n_jobs = 1 if timing == "isolated" else inner_jobs(run.n_jobs, _concurrent_jobs())
     with TrialStore(out_dir) as store:  # this job's lock: one run at a time extends its rows
-        done = store.keys() | _recorded_elsewhere(sweep_dir, out_dir, specs[0].config_id)
-        todo = [s for s in specs if s.key not in done]
-        if todo:
+        todo = job.missing(store.keys())
+        if any(len(t) for t in todo):  # only then look for them in the sweep's other jobs
+            todo = job.missing(store.keys() | _recorded_elsewhere(sweep_dir, out_dir,
+                                                                  job.config_id))
+        left = sum(len(t) for t in todo)
+        if left:
             index = add_run(out_dir, run_provenance(timing, n_jobs))
-            todo = [replace(s, run=index) for s in todo]
-        with _timing_slot(timing, sweep_dir or out_dir.parent), \
-                _progress(len(todo), label, bool(run.progress)) as bar:
-            run_trials(todo, n_jobs=n_jobs, backend=str(run.backend), scheduler=run.scheduler,
-                       on_records=store.add, progress=bar.update,
-                       warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S))
+            specs = job.specs(todo, run=index)
+            with _timing_slot(timing, sweep_dir or out_dir.parent), \
+                    _progress(left, label, bool(run.progress)) as bar:
+                while window := list(islice(specs, SPEC_WINDOW)):
+                    run_trials(window, n_jobs=n_jobs, backend=str(run.backend),
+                               scheduler=run.scheduler, on_records=store.add,
+                               progress=bar.update,
+                               warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S))
     path = store.directory / TRIALS_FILE
-    frame = store.frame(columns=["status"])
-    ok = int((frame["status"] == "ok").sum())
-    print(f"{label}: {len(todo)} trials run, {len(specs) - len(todo)} already recorded; "
-          f"{ok}/{len(frame)} ok -> {path}")
-    return path if len(frame) else None
+    rows, ok = store.counts()
+    print(f"{label}: {left} trials run, {len(job) - left} already recorded; "
+          f"{ok}/{rows} ok -> {path}")
+    return path if rows else None
 
 
-def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, config_id: str) -> set:
+def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, config_id: str) -> ResumeKeys:
     """Resume keys other job folders of the sweep with the same configuration hold (a
-    re-ordered multirun gives a job another folder); reads only their key columns."""
+    re-ordered multirun gives a job another folder); reads each folder's identity file and
+    only the key columns of those with the same configuration."""
+    keys = ResumeKeys()
     if sweep_dir is None or not sweep_dir.exists():
-        return set()
-    import json
-
-    keys: set = set()
+        return keys
     mine = out_dir.resolve()
     for manifest in sweep_dir.rglob(MANIFEST_FILE):
         job = manifest.parent
         if job.resolve() == mine or not is_job_folder(job):
             continue
         try:
-            if json.loads(manifest.read_text())["job"]["config_id"] != config_id:
+            if read_identity(job)["config_id"] != config_id:
                 continue
-            keys |= done_keys(read_trials(job, columns=KEY))
+            keys |= resume_keys(job)
         except SchemaVersionError:
             raise
         except (OSError, ValueError, KeyError) as exc:  # incl. UnreadableTrialsError

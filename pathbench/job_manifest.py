@@ -9,7 +9,7 @@ breakpoints, by env seed).
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -17,11 +17,10 @@ from typing import Any
 import numpy as np
 
 from pathbench import provenance
-from pathbench.envs import Environment, build_environment
 from pathbench.errors import PathbenchError
-from pathbench.manifest import encode_map, read_manifest, write_manifest
+from pathbench.manifest import encode_map, read_identity, write_identity, write_manifest
 from pathbench.results import MANIFEST_FILE
-from pathbench.trial import TrialSpec
+from pathbench.runner import JobTrials
 
 
 class JobFolderError(PathbenchError, ValueError):
@@ -53,41 +52,41 @@ def obstacle_tracks(world: Any) -> list[dict[str, Any]]:
     return tracks
 
 
-def _worlds(env: Environment, specs: Sequence[TrialSpec]) -> dict[str, Any]:
+def _worlds(job: JobTrials) -> dict[str, Any]:
     from pathbench.dynamic import build_world
 
     worlds: dict[str, Any] = {}
-    for spec in specs:
-        if str(spec.env_seed) in worlds:
-            continue
-        q = env.queries[spec.query_index]
-        world = build_world(env.name, q.dynamic, q.grid, q.start, q.goal, spec.env_seed)
-        worlds[str(spec.env_seed)] = {"robot_speed": world.robot_speed,
-                                      "sensor_range": world.sensor_range,
-                                      "max_time": world.max_time,
-                                      "obstacles": obstacle_tracks(world)}
+    env = job.env
+    for q, seeds in zip(env.queries, job.env_seeds, strict=True):
+        for seed in seeds.tolist():
+            if str(seed) in worlds:
+                continue
+            world = build_world(env.name, q.dynamic, q.grid, q.start, q.goal, seed)
+            worlds[str(seed)] = {"robot_speed": world.robot_speed,
+                                 "sensor_range": world.sensor_range,
+                                 "max_time": world.max_time,
+                                 "obstacles": obstacle_tracks(world)}
     return worlds
 
 
-def job_manifest(env: Environment, env_cfg: Mapping[str, Any], config: Mapping[str, Any],
-                 specs: Sequence[TrialSpec]) -> dict[str, Any]:
-    """The manifest of a job that runs ``specs`` (all of one planner config on one env)."""
-    first = specs[0]
+def job_manifest(job: JobTrials, env_cfg: Mapping[str, Any],
+                 config: Mapping[str, Any]) -> dict[str, Any]:
+    """The manifest of a job (all of one planner config on one env)."""
+    env = job.env
     maps = {q.grid.id: encode_map(q.grid.occupancy) for q in env.queries}
-    optima = {s.query_index: (s.optimal_length, s.optimal_anyangle) for s in specs}
+    optima = job.references()
     queries = [{"scenario_id": int(q.scenario_id), "map_id": q.grid.id,
                 "start": [float(v) for v in q.start], "goal": [float(v) for v in q.goal],
                 "bucket": None if q.bucket is None else int(q.bucket),
-                "optimal_length": optima.get(i, (None, None))[0],
-                "optimal_anyangle": optima.get(i, (None, None))[1]}
+                "optimal_length": optima[i][0], "optimal_anyangle": optima[i][1]}
                for i, q in enumerate(env.queries)]
     return {
-        "job": {"planner": first.label or first.planner, "algorithm": first.planner,
-                "config_id": first.config_id, "env": first.env, "env_name": env.name,
+        "job": {"planner": job.label, "algorithm": job.planner_cls.name,
+                "config_id": job.config_id, "env": job.env_key, "env_name": env.name,
                 "env_kind": env.kind, "env_source": str(env_cfg.get("source", ""))},
-        "planner_params": first.params_json, "env_config": dict(env_cfg),
+        "planner_params": job.params_json, "env_config": dict(env_cfg),
         "config": dict(config), "maps": maps, "queries": queries,
-        "worlds": _worlds(env, specs) if env.kind == "dynamic" else {},
+        "worlds": _worlds(job) if env.kind == "dynamic" else {},
         "runs": [],
     }
 
@@ -102,17 +101,18 @@ def run_provenance(timing: str, workers: int) -> dict[str, Any]:
 
 
 def write_job_manifest(out_dir: Path, env_cfg: Mapping[str, Any], config: Mapping[str, Any],
-                       specs: Sequence[TrialSpec]) -> None:
-    """Write the manifest of the job that runs ``specs`` into ``out_dir``, or check that the
-    one there describes the same configuration (a job folder holds one configuration; a
-    resume adds runs to it)."""
-    manifest = job_manifest(build_environment(env_cfg), env_cfg, config, specs)
+                       job: JobTrials) -> None:
+    """Write the manifest (and identity) of ``job`` into ``out_dir``, or check that the folder
+    holds the same configuration (a job folder holds one configuration; a resume adds runs
+    to it). The check reads only the small identity file, and builds nothing."""
     if not (out_dir / MANIFEST_FILE).exists():
+        manifest = job_manifest(job, env_cfg, config)
         write_manifest(out_dir, manifest)
+        write_identity(out_dir, manifest["job"])
         return
-    old = read_manifest(out_dir)
-    if old["job"]["config_id"] != manifest["job"]["config_id"]:
+    old = read_identity(out_dir)
+    if old["config_id"] != job.config_id:
         raise JobFolderError(f"{out_dir / MANIFEST_FILE} describes configuration "
-                             f"{old['job']['config_id']} ({old['job']['planner']} on "
-                             f"{old['job']['env']}), not {manifest['job']['config_id']}: "
+                             f"{old['config_id']} ({old['planner']} on {old['env']}), not "
+                             f"{job.config_id} ({job.label} on {job.env_key}): "
                              f"use another output folder")

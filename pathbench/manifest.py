@@ -5,6 +5,7 @@ needs (each map, as packed bits, and each query's start and goal; the obstacle t
 each dynamic trial, by env seed), and ``runs``: the provenance (pathbench version, git
 revision, machine, timing mode) of every run that added trials, which each row names by
 its ``run`` index. Reading it needs only numpy: the report imports no planner.
+``identity.json`` beside it repeats the ``job`` block alone, for resume's look at a sweep.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from typing import Any
 import numpy as np
 
 from pathbench.results import MANIFEST_FILE, SCHEMA_VERSION, check_schema_version
+
+IDENTITY_FILE = "identity.json"  # the manifest's "job" block alone (what resume compares)
 
 
 def encode_map(occupancy: np.ndarray) -> dict[str, Any]:
@@ -64,6 +67,25 @@ def write_manifest(directory: str | os.PathLike, content: Mapping[str, Any]) -> 
     path.parent.mkdir(parents=True, exist_ok=True)
     _write_json(path, {**content, "schema_version": SCHEMA_VERSION})
     return path
+
+
+def write_identity(directory: str | os.PathLike, job: Mapping[str, Any]) -> Path:
+    """Write ``identity.json``: the manifest's ``job`` block alone, so a resume looking for
+    jobs of the same configuration reads a few hundred bytes per job, not its maps."""
+    path = Path(directory) / IDENTITY_FILE
+    _write_json(path, {**job, "schema_version": SCHEMA_VERSION})
+    return path
+
+
+def read_identity(directory: str | os.PathLike) -> dict[str, Any]:
+    """A job folder's identity (planner, config_id, env, ...): its identity.json, or the
+    manifest's ``job`` block in a folder written before identity files."""
+    path = Path(directory) / IDENTITY_FILE
+    if not path.exists():
+        return read_manifest(directory)["job"]
+    content = json.loads(path.read_text())
+    check_schema_version(content.get("schema_version"), path)
+    return content
 
 
 def add_run(directory: str | os.PathLike, run: Mapping[str, Any]) -> int:

@@ -17,7 +17,10 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
+
+from pathbench.resume_keys import ResumeKeys
 
 TRIALS_FILE = "trials.parquet"  # a job's trials, compacted once at the end of each run
 PARTS_DIR = "trials.parts"  # part-NNNNNN.parquet: what each flush appended since
@@ -283,6 +286,9 @@ class TrialStore:
         self._new: list[Mapping[str, Any]] = []
         self._next_part = 0
         self._last_flush = time.monotonic()
+        self._on_disk: tuple[ResumeKeys, int, int] | None = None
+        self._added = self._added_ok = 0
+        self._added_keys: dict[tuple[str, str], list[np.ndarray]] = {}
 
     @property
     def parts(self) -> Path:
@@ -334,19 +340,42 @@ class TrialStore:
             os.close(self._lock_fd)  # closing the file releases the flock
             self._lock_fd = None
 
-    def keys(self) -> set[tuple[str, str, int, int, int]]:
-        """Resume keys of every row the store holds (reads only the key columns)."""
-        pending = done_keys(records_to_frame(self._new)) if self._new else set()
-        return self._disk_keys() | pending
+    def keys(self) -> ResumeKeys:
+        """Resume keys of every row the store holds (the files' key columns, read once)."""
+        disk = self._disk()[0]
+        return disk | ResumeKeys.from_blocks(self._added_keys) if self._added_keys else disk
 
-    def _disk_keys(self) -> set[tuple[str, str, int, int, int]]:
-        try:
-            return done_keys(read_trials(self.directory, columns=KEY))
-        except FileNotFoundError:
-            return set()
+    def counts(self) -> tuple[int, int]:
+        """(rows, ok rows) the store holds, without reading its files again."""
+        _, rows, ok = self._disk()
+        return rows + self._added, ok + self._added_ok
+
+    def _disk(self) -> tuple[ResumeKeys, int, int]:
+        """The keys, row count and ok count of the rows on disk when the run began."""
+        if self._on_disk is None:
+            try:
+                table = read_columns(self.directory, [*KEY, "status"])
+            except FileNotFoundError:
+                self._on_disk = (ResumeKeys(), 0, 0)
+            else:
+                import pyarrow.compute as pc
+
+                ok = pc.sum(pc.equal(table.column("status"), "ok")).as_py() or 0
+                self._on_disk = (ResumeKeys.from_table(table), table.num_rows, int(ok))
+        return self._on_disk
 
     def add(self, records: Iterable[Mapping[str, Any]]) -> None:
+        self._disk()  # what was there before this run's rows
+        records = list(records)
+        by_pair: dict[tuple[str, str], list[tuple[int, int, int]]] = {}
+        for r in records:
+            by_pair.setdefault((str(r["planner"]), str(r["config_id"])), []).append(
+                (int(r["scenario_id"]), int(r["trial"]), int(r["seed"])))
+        for pair, rows in by_pair.items():  # kept as int64 blocks, not one tuple per row
+            self._added_keys.setdefault(pair, []).append(np.array(rows, dtype=np.int64))
         self._new.extend(records)
+        self._added += len(records)
+        self._added_ok += sum(r.get("status") == "ok" for r in records)
         if time.monotonic() - self._last_flush >= self.flush_every_s:
             self.flush()
 
@@ -439,8 +468,18 @@ def _lock(path: Path) -> int:
     return fd
 
 
-def done_keys(frame: pd.DataFrame) -> set[tuple[str, str, int, int, int]]:
-    """Resume keys (planner, config_id, scenario_id, trial, seed) of the trials a table holds."""
-    cols = frame[list(KEY)]
-    return {(str(p), str(c), int(s), int(t), int(seed))
-            for p, c, s, t, seed in cols.itertuples(index=False)}
+def read_columns(directory: str | os.PathLike, columns: Sequence[str]) -> Any:
+    """``columns`` of every row of a job folder as one pyarrow Table (each row once; no pandas,
+    so a million rows stay a few arrays). FileNotFoundError when the folder holds no trials."""
+    import pyarrow as pa
+
+    files = job_files(Path(directory))
+    if not files:
+        raise FileNotFoundError(f"no {TRIALS_FILE} and no {PARTS_DIR} in {directory}")
+    tables = [_read_file(f, columns) for f in files]
+    return pa.concat_tables(tables, promote_options="permissive") if len(tables) > 1 else tables[0]
+
+
+def resume_keys(directory: str | os.PathLike) -> ResumeKeys:
+    """Resume keys of every row of a job folder (reads only the key columns)."""
+    return ResumeKeys.from_table(read_columns(directory, KEY))

@@ -14,15 +14,17 @@ import json
 import math
 import os
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
 import joblib
+import numpy as np
 
 from pathbench.envs import Environment, build_environment, canonical_json
 from pathbench.planners.base import Planner
 from pathbench.pool import run_supervised
-from pathbench.seeding import env_seed, trial_seed
+from pathbench.resume_keys import ResumeKeys
+from pathbench.seeding import env_seeds, trial_seeds
 from pathbench.trial import TrialSpec, run_trial
 
 # Any-angle optima are exact but cost a visibility-graph search; skip them on large maps.
@@ -67,34 +69,89 @@ def _references(env: Environment, compute_anyangle: bool) -> list[tuple[float, f
     return out
 
 
+class JobTrials:
+    """Every (scenario, trial) of one planner config on one env, lazily.
+
+    The trials are known by their identity (scenario, trial, seeds: arrays per query, from
+    ``pathbench.seeding``); a TrialSpec is built only when iterated, and the optima
+    (``_references``) only when the first spec is, so a job of a million trials never holds
+    a million specs and a resume with nothing to do computes no optimum. ``label`` names a
+    variant (e.g. tuned parameters) in the records; seeds follow the planner's registered
+    name, so a variant meets the same random streams as the defaults.
+    """
+
+    def __init__(self, planner_cls: type[Planner], params: Mapping[str, Any],
+                 env_cfg: Mapping[str, Any], trials: int, base_seed: int = 0,
+                 timeout_s: float | None = None, save_paths: bool = True,
+                 compute_anyangle: bool = True, smooth: str = "none", label: str = ""):
+        resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
+        if smooth not in ("none", "bspline"):
+            raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
+        self.env = build_environment(env_cfg)
+        self.planner_cls, self.trials, self.compute_anyangle = planner_cls, trials, compute_anyangle
+        self.env_key = env_key(env_cfg, self.env)
+        self.config_id = config_id(planner_cls.name, resolved, env_cfg, smooth)
+        self.label = label or planner_cls.name
+        self.params_json = json.dumps(resolved, sort_keys=True)
+        self._common = dict(planner=planner_cls.name, planner_cls=planner_cls,
+                            params_json=self.params_json, env=self.env_key,
+                            env_json=canonical_json(env_cfg), config_id=self.config_id,
+                            timeout_s=timeout_s, save_paths=save_paths, smooth=smooth,
+                            label=label)
+        numbers = np.arange(trials, dtype=np.int64)
+        self.seeds = [trial_seeds(base_seed, planner_cls.name, self.env_key, q.scenario_id,
+                                  numbers) for q in self.env.queries]
+        self.env_seeds = [env_seeds(base_seed, self.env_key, q.scenario_id, numbers)
+                          for q in self.env.queries]
+        self._refs: list[tuple[float, float]] | None = None
+
+    def __len__(self) -> int:
+        return len(self.env.queries) * self.trials
+
+    def __iter__(self) -> Iterator[TrialSpec]:
+        return self.specs()
+
+    def missing(self, done: ResumeKeys) -> list[np.ndarray]:
+        """Per query, the trial numbers whose key ``done`` does not hold."""
+        numbers = np.arange(self.trials, dtype=np.int64)
+        out = []
+        for q, seeds in zip(self.env.queries, self.seeds, strict=True):
+            held = done.contains(self.label, self.config_id,
+                                 np.full(self.trials, q.scenario_id, dtype=np.int64), numbers,
+                                 seeds)
+            out.append(numbers[~held])
+        return out
+
+    def specs(self, which: list[np.ndarray] | None = None, run: int = 0) -> Iterator[TrialSpec]:
+        """The TrialSpecs of trials ``which`` (per query, as ``missing`` gives; all when None);
+        ``run`` is the index of this run in the job manifest's provenance list."""
+        for i, q in enumerate(self.env.queries):
+            numbers = range(self.trials) if which is None else which[i].tolist()
+            if not len(numbers):
+                continue
+            octile, anyangle = self.references()[i]
+            seeds, env_seeds_ = self.seeds[i], self.env_seeds[i]
+            for t in numbers:
+                yield TrialSpec(**self._common, query_index=i, scenario_id=q.scenario_id,
+                                trial=t, seed=int(seeds[t]), env_seed=int(env_seeds_[t]),
+                                optimal_length=octile, optimal_anyangle=anyangle, run=run)
+
+    def references(self) -> list[tuple[float, float]]:
+        """(octile optimum, any-angle optimum) per query, computed once."""
+        if self._refs is None:
+            self._refs = _references(self.env, self.compute_anyangle)
+        return self._refs
+
+
 def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
                   save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
                   label: str = "", run: int = 0) -> list[TrialSpec]:
-    """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
-
-    ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
-    planner's registered name, so a variant meets the same random streams as the defaults.
-    ``run`` is the index of this run in the job manifest's provenance list.
-    """
-    resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
-    if smooth not in ("none", "bspline"):
-        raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
-    env = build_environment(env_cfg)
-    name = planner_cls.name
-    key = env_key(env_cfg, env)
-    digest = config_id(name, resolved, env_cfg, smooth)
-    refs = _references(env, compute_anyangle)
-    params_json = json.dumps(resolved, sort_keys=True)
-    env_json = canonical_json(env_cfg)
-    return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json, env=key,
-                      env_json=env_json, query_index=i, scenario_id=q.scenario_id, trial=t,
-                      seed=trial_seed(base_seed, name, key, q.scenario_id, t),
-                      env_seed=env_seed(base_seed, key, q.scenario_id, t),
-                      config_id=digest, timeout_s=timeout_s, save_paths=save_paths,
-                      optimal_length=refs[i][0], optimal_anyangle=refs[i][1], smooth=smooth,
-                      label=label, run=run)
-            for i, q in enumerate(env.queries) for t in range(trials)]
+    """Every (scenario, trial) of one planner on one env as a list (``JobTrials``, built)."""
+    job = JobTrials(planner_cls, params, env_cfg, trials, base_seed=base_seed,
+                    timeout_s=timeout_s, save_paths=save_paths,
+                    compute_anyangle=compute_anyangle, smooth=smooth, label=label)
+    return list(job.specs(run=run))
 
 
 def _parallel_context(scheduler: str | None) -> Any:

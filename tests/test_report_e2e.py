@@ -16,7 +16,7 @@ from pathbench.job_manifest import write_job_manifest
 from pathbench.planners import planner_class
 from pathbench.report import cli, load, write_report
 from pathbench.results import records_to_frame, write_trials
-from pathbench.runner import expand_trials, run_trials
+from pathbench.runner import JobTrials, run_trials
 
 
 def _tiny(width: int) -> dict:
@@ -26,12 +26,12 @@ def _tiny(width: int) -> dict:
 
 
 def _job(root: Path, name: str, planner: str, env_cfg: dict, trials: int = 2) -> None:
-    specs = expand_trials(planner_class(planner), {}, env_cfg, trials=trials, base_seed=0,
-                          timeout_s=None, compute_anyangle=True)
-    frame = records_to_frame(run_trials(specs, backend="sequential"))
+    job = JobTrials(planner_class(planner), {}, env_cfg, trials=trials, base_seed=0,
+                    timeout_s=None, compute_anyangle=True)
+    frame = records_to_frame(run_trials(list(job), backend="sequential"))
     write_trials(frame, root / name)
     cfg = {"seed": 0, "planner": {"name": planner, "params": {}}, "env": env_cfg}
-    write_job_manifest(root / name, env_cfg, cfg, specs)
+    write_job_manifest(root / name, env_cfg, cfg, job)
 
 
 @pytest.fixture(scope="module")

@@ -5,9 +5,15 @@ from __future__ import annotations
 
 import shutil
 
+import numpy as np
 import pytest
 
+from pathbench import resume_keys
+from pathbench.planners.registry import planner_class
 from pathbench.results import KEY, PARTS_DIR, TRIALS_FILE, TrialStore, load_sweep, read_trials
+from pathbench.resume_keys import ResumeKeys
+from pathbench.runner import JobTrials
+from pathbench.trial import base_record
 
 
 def record(i: int) -> dict:
@@ -110,3 +116,47 @@ def test_load_sweep_counts_each_row_of_every_job_once(tmp_path):
     trials = load_sweep(tmp_path)
     assert trials.groupby("job").size().to_dict() == {"0": 3, "1": 4}
     assert trials.duplicated(["job", *KEY]).sum() == 0
+
+
+TINY = {"name": "tiny", "kind": "static", "source": "generator", "generator": "uniform_random",
+        "params": {"width": 12, "height": 10, "density": 0.2}, "n_maps": 3, "first_seed": 0}
+
+
+def test_a_job_killed_between_parts_resumes_exactly_its_missing_trials(tmp_path):
+    job = JobTrials(planner_class("astar"), {}, TINY, trials=40, compute_anyangle=False)
+    specs = list(job)
+    store = TrialStore(tmp_path, flush_every_s=0.0).__enter__()
+    for spec in specs[::3]:  # every third trial, one part each, then killed
+        store.add([base_record(spec, "ok")])
+    store._unlock()
+    with TrialStore(tmp_path) as store:
+        missing = job.missing(store.keys())
+        assert sum(len(m) for m in missing) == len(specs) - len(specs[::3])
+        rest = list(job.specs(missing))
+        assert {s.key for s in rest} == {s.key for s in specs} - {s.key for s in specs[::3]}
+        store.add([base_record(s, "ok") for s in rest])
+    rows = read_trials(tmp_path, columns=KEY)
+    assert len(rows) == len(specs) and not rows.duplicated().any()  # nothing lost or twice
+    assert store.counts() == (len(specs), len(specs))
+
+    before = {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.name != ".trials.lock"}
+    with TrialStore(tmp_path) as store:  # the complete job: nothing to run, nothing written
+        assert all(len(m) == 0 for m in job.missing(store.keys()))
+        assert store.counts() == (len(specs), len(specs))
+    after = {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.name != ".trials.lock"}
+    assert after == before
+
+
+def test_resume_keys_are_exact_even_when_hashes_collide(monkeypatch):
+    rng = np.random.default_rng(0)
+    held = {("p", "c", int(s), int(t), int(z)) for s, t, z in rng.integers(0, 50, (300, 3))}
+    asked = [("p", "c", int(s), int(t), int(z)) for s, t, z in rng.integers(0, 50, (600, 3))]
+    asked += [("q", "c", 1, 2, 3), ("p", "d", 1, 2, 3), *list(held)[:5]]
+    for weak in (False, True):
+        if weak:  # every key in one of 3 buckets: the exact comparison decides
+            monkeypatch.setattr(resume_keys, "_hash", lambda s, t, z: (s % 3).view(np.uint64))
+        keys = ResumeKeys.from_keys(held)
+        assert len(keys) == len(held)
+        assert [k in keys for k in asked] == [k in held for k in asked]
+        both = keys | ResumeKeys.from_keys([("q", "c", 1, 2, 3), *list(held)[:10]])
+        assert len(both) == len(held) + 1 and ("q", "c", 1, 2, 3) in both
