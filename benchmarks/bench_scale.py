@@ -94,7 +94,8 @@ def done_check(jobs: int, rows: int, before: str | None) -> float:
             folder = sweep / str(j)
             recs = [{**_record(i), "config_id": f"c{j}"} for i in range(rows)]
             results.write_trials(results.records_to_frame(recs), folder)
-            (folder / results.MANIFEST_FILE).write_text(json.dumps({"job": {"config_id": f"c{j}"}}))
+            job = {"config_id": f"c{j}", "schema_version": results.SCHEMA_VERSION}
+            (folder / results.MANIFEST_FILE).write_text(json.dumps({"job": job, **job}))
         from pathbench.app import _recorded_elsewhere  # imported before the clock starts
 
         start = time.perf_counter()
@@ -186,6 +187,22 @@ def real(n: int, keep: Path | None, summary: bool) -> None:
               flush=True)
 
 
+def _done_check_before(root: Path, folder: Path) -> None:
+    """The done-check of the parent commit (c9ed1c3): its own keys and every other job's
+    whole manifest parsed, as Python sets of tuples."""
+    from pathbench.results import KEY, read_trials
+
+    def keys(job: Path) -> set:
+        return set(read_trials(job, columns=KEY).itertuples(index=False, name=None))
+
+    mine = json.loads((folder / "manifest.json").read_text())["job"]["config_id"]
+    done = keys(folder)
+    for manifest in root.rglob("manifest.json"):
+        if manifest.parent != folder and json.loads(manifest.read_text())["job"]["config_id"] \
+                == mine:
+            done |= keys(manifest.parent)
+
+
 def sweep(jobs: int, trials: int, keep: Path | None) -> None:
     """A fresh J-job multirun, its done-checks, and a no-op resume of it."""
     from pathbench.app import _recorded_elsewhere
@@ -200,19 +217,23 @@ def sweep(jobs: int, trials: int, keep: Path | None) -> None:
         fresh, fresh_wall = _run_child(argv)
         folders = sorted(m.parent for m in root.glob("*/manifest.json"))
         assert len(folders) == jobs, (len(folders), jobs)
-        checks = []
+        checks, before_checks = [], []
         for folder in folders:
             t = time.perf_counter()
             with TrialStore(folder) as store:
                 store.keys()
                 _recorded_elsewhere(root, folder, read_identity(folder)["config_id"])
             checks.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            _done_check_before(root, folder)
+            before_checks.append(time.perf_counter() - t)
         before = _snapshot(root)
         again, again_wall = _run_child(argv)
         changed = sorted(k for k, v in _snapshot(root).items() if before.get(k) != v)
         print(f"sweep {jobs} jobs x {trials} trials: fresh {fresh_wall:7.1f} s; done-checks "
               f"{sum(checks):6.2f} s in all ({100 * sum(checks) / fresh_wall:4.1f} %, median "
-              f"{1e3 * statistics.median(checks):5.1f} ms per job); no-op resume "
+              f"{1e3 * statistics.median(checks):5.1f} ms per job; before: "
+              f"{sum(before_checks):6.2f} s); no-op resume "
               f"{again_wall:6.1f} s ({100 * again_wall / fresh_wall:4.1f} %), changed: "
               f"{', '.join(changed) or 'nothing'}", flush=True)
 

@@ -421,13 +421,13 @@ class TrialStore:
 
 
 def _compact(directory: Path, files: list[Path], parts_through: int) -> Path:
-    """Stream ``files`` into one compacted trials.parquet (temp file + rename), one row
-    group at a time, so memory stays that of the largest part, not of the job."""
+    """Stream ``files`` into one compacted trials.parquet (temp file + rename), one file open
+    and one row group in memory at a time, so memory stays that of the largest part, not of
+    the job."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    sources = [_open_file(f) for f in files]
-    schemas = [pf.schema_arrow for pf in sources]
+    schemas = [_open_file(f).schema_arrow for f in files]  # footers only
     if len({tuple(s.names) for s in schemas}) > 1:  # columns differ: let pandas align them
         return write_trials(read_trials(directory), directory, parts_through=parts_through)
     unified = pa.unify_schemas(schemas, promote_options="permissive")  # null -> list etc.
@@ -437,9 +437,10 @@ def _compact(directory: Path, files: list[Path], parts_through: int) -> Path:
     target = directory / TRIALS_FILE
     tmp = target.with_name(f".{TRIALS_FILE}.{os.getpid()}.tmp")
     with pq.ParquetWriter(tmp, unified) as writer:
-        for pf in sources:
-            for group in range(pf.num_row_groups):
-                writer.write_table(pf.read_row_group(group).cast(unified))
+        for f in files:
+            with pq.ParquetFile(f) as pf:
+                for group in range(pf.num_row_groups):
+                    writer.write_table(pf.read_row_group(group).cast(unified))
     os.replace(tmp, target)
     return target
 

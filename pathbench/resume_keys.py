@@ -45,15 +45,23 @@ class _Group:
     def contains(self, scenario: np.ndarray, trial: np.ndarray, seed: np.ndarray) -> np.ndarray:
         query = [np.ascontiguousarray(c, dtype=np.int64) for c in (scenario, trial, seed)]
         h = _hash(*query)
-        lo = np.searchsorted(self.hash, h, side="left")
-        hi = np.searchsorted(self.hash, h, side="right")
         found = np.zeros(len(h), dtype=bool)
-        one = np.flatnonzero(hi - lo == 1)
-        found[one] = np.logical_and.reduce([c[lo[one]] == q[one]
-                                            for c, q in zip(self.cols, query, strict=True)])
-        for i in np.flatnonzero(hi - lo > 1):  # equal hashes of different keys: each candidate
-            found[i] = any(all(c[j] == q[i] for c, q in zip(self.cols, query, strict=True))
-                           for j in range(lo[i], hi[i]))
+        size = len(self.hash)
+        if not size:
+            return found
+        order = np.argsort(h)  # sorted needles: a cache-friendly binary search
+        lo = np.empty(len(h), dtype=np.intp)
+        lo[order] = np.searchsorted(self.hash, h[order])
+        at = np.minimum(lo, size - 1)
+        same = self.hash[at] == h
+        found[same] = np.logical_and.reduce([c[at[same]] == q[same]
+                                             for c, q in zip(self.cols, query, strict=True)])
+        after = np.minimum(at + 1, size - 1)
+        for i in np.flatnonzero(same & ~found & (self.hash[after] == h) & (after > at)):
+            j = at[i] + 1  # equal hashes of different keys: compare each candidate
+            while j < size and self.hash[j] == h[i] and not found[i]:
+                found[i] = all(c[j] == q[i] for c, q in zip(self.cols, query, strict=True))
+                j += 1
         return found
 
 
