@@ -1,7 +1,7 @@
 """``pathbench --dry-run ARGS``: the jobs and trials ``pathbench ARGS`` would run, and exit.
 
 Every job is composed as Hydra's basic sweeper composes it and expanded into its trials as
-app.run_job expands them (runner.expand_trials, without the optimal lengths), so the
+app.run_job expands them (runner.JobTrials, whose optimal lengths are never needed), so the
 counts are those of the run: a job's trials are the rows its trials.parquet will hold, and
 "to run" leaves out the trials the sweep has recorded already (resume). Nothing is written.
 ``python -m pathbench.dry_run ARGS`` prints the same counts as JSON (the sweep's progress
@@ -48,23 +48,25 @@ def _out_dirs(cfg: DictConfig) -> tuple[Path, Path | None, str]:
     return Path(str(cfg.hydra.run.dir)), None, ""
 
 
-def _recorded(out_dir: Path, sweep_dir: Path | None, specs: list) -> int:
-    """How many of ``specs`` the sweep holds already (app.run_job's resume rule)."""
+def _recorded(out_dir: Path, sweep_dir: Path | None, job: Any) -> int:
+    """How many of the trials of ``job`` (a runner.JobTrials) the sweep holds already
+    (app.run_job's resume rule)."""
     from pathbench.app import _recorded_elsewhere
-    from pathbench.results import KEY, done_keys, is_job_folder, read_trials
+    from pathbench.results import is_job_folder, resume_keys
+    from pathbench.resume_keys import ResumeKeys
 
-    if not specs:
+    if not len(job):
         return 0
-    done = done_keys(read_trials(out_dir, columns=KEY)) if is_job_folder(out_dir) else set()
-    done |= _recorded_elsewhere(sweep_dir, out_dir, specs[0].config_id)
-    return sum(s.key in done for s in specs)
+    done = resume_keys(out_dir) if is_job_folder(out_dir) else ResumeKeys()
+    done |= _recorded_elsewhere(sweep_dir, out_dir, job.config_id)
+    return len(job) - sum(len(t) for t in job.missing(done))
 
 
 def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> JobCount:
     """The trials of one composed job; ``envs`` caches built environments by their config."""
     from pathbench.envs import build_environment, canonical_json
     from pathbench.planners.registry import planner_class
-    from pathbench.runner import expand_trials
+    from pathbench.runner import JobTrials
     from pathbench.settings.compose import plain
 
     out_dir, sweep_dir, subdir = _out_dirs(cfg)
@@ -78,12 +80,11 @@ def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> Jo
     key = canonical_json(env_cfg)
     if key not in envs:
         envs[key] = build_environment(env_cfg)
-    specs = expand_trials(cls, planner.get("params") or {}, env_cfg, trials=int(run["trials"]),
-                          base_seed=int(job.get("seed", 0)), smooth=str(job.get("smooth", "none")),
-                          label=str(planner.get("label") or cls.name), env=envs[key],
-                          references=False)
-    return JobCount(num, where, str(out_dir), subdir, len(envs[key].queries), len(specs),
-                    _recorded(out_dir, sweep_dir, specs))
+    trials = JobTrials(cls, planner.get("params") or {}, env_cfg, trials=int(run["trials"]),
+                       base_seed=int(job.get("seed", 0)), smooth=str(job.get("smooth", "none")),
+                       label=str(planner.get("label") or cls.name), env=envs[key])
+    return JobCount(num, where, str(out_dir), subdir, len(envs[key].queries), len(trials),
+                    _recorded(out_dir, sweep_dir, trials))
 
 
 def count_jobs(argv: list[str]) -> list[JobCount]:

@@ -13,16 +13,18 @@ from __future__ import annotations
 import atexit
 import hashlib
 import json
-import math
 import os
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
+
+import numpy as np
 
 from pathbench.envs import Environment, Query, build_environment, canonical_json
 from pathbench.optima import ANYANGLE_MAX_CELLS, query_optima
 from pathbench.planners.base import Planner
 from pathbench.pool import run_supervised
-from pathbench.seeding import env_seed, trial_seed
+from pathbench.resume_keys import ResumeKeys
+from pathbench.seeding import env_seeds, trial_seeds
 from pathbench.trial import TrialSpec, run_trial
 
 BACKENDS = ("local", "sequential", "dask")
@@ -48,40 +50,100 @@ def env_key(env_cfg: Mapping[str, Any], env: Environment, query: Query) -> str:
     return env.name
 
 
+class JobTrials:
+    """Every (scenario, trial) of one planner config on one env, lazily.
+
+    The trials are known by their identity (scenario, trial, seeds: arrays per query, from
+    ``pathbench.seeding``); a TrialSpec is built only when iterated, and the optima
+    (``optima.query_optima``: cached, the missing ones on ``reference_jobs`` threads) only
+    when the first spec is, so a job of a million trials never holds a million specs and a
+    resume with nothing to do computes no optimum. ``label`` names a variant (e.g. tuned
+    parameters) in the records; seeds follow the planner's registered name, so a variant
+    meets the same random streams as the defaults. A MovingAI suite has one env key per map
+    (``env_key`` per query). ``env``: the env ``env_cfg`` builds, if built already.
+    """
+
+    def __init__(self, planner_cls: type[Planner], params: Mapping[str, Any],
+                 env_cfg: Mapping[str, Any], trials: int, base_seed: int = 0,
+                 timeout_s: float | None = None, save_paths: bool = True,
+                 compute_anyangle: bool = True, smooth: str = "none", label: str = "",
+                 anyangle_max_cells: int = ANYANGLE_MAX_CELLS, reference_jobs: int = 1,
+                 env: Environment | None = None):
+        resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
+        if smooth not in ("none", "bspline"):
+            raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
+        self.env = env if env is not None else build_environment(env_cfg)
+        self.planner_cls, self.trials, self.compute_anyangle = planner_cls, trials, compute_anyangle
+        self.anyangle_max_cells, self.reference_jobs = anyangle_max_cells, reference_jobs
+        self.env_keys = [env_key(env_cfg, self.env, q) for q in self.env.queries]
+        keys = sorted(set(self.env_keys))
+        self.env_key = (keys[0] if len(keys) == 1
+                        else f"{env_cfg['name']} ({len(keys)} maps)")  # a suite: its maps
+        self.config_id = config_id(planner_cls.name, resolved, env_cfg, smooth)
+        self.label = label or planner_cls.name
+        self.params_json = json.dumps(resolved, sort_keys=True)
+        self._common = dict(planner=planner_cls.name, planner_cls=planner_cls,
+                            params_json=self.params_json, env_json=canonical_json(env_cfg),
+                            config_id=self.config_id, timeout_s=timeout_s,
+                            save_paths=save_paths, smooth=smooth, label=label)
+        numbers = np.arange(trials, dtype=np.int64)
+        self.seeds = [trial_seeds(base_seed, planner_cls.name, key, q.scenario_id, numbers)
+                      for q, key in zip(self.env.queries, self.env_keys, strict=True)]
+        self.env_seeds = [env_seeds(base_seed, key, q.scenario_id, numbers)
+                          for q, key in zip(self.env.queries, self.env_keys, strict=True)]
+        self._refs: list[tuple[float, float]] | None = None
+
+    def __len__(self) -> int:
+        return len(self.env.queries) * self.trials
+
+    def __iter__(self) -> Iterator[TrialSpec]:
+        return self.specs()
+
+    def missing(self, done: ResumeKeys) -> list[np.ndarray]:
+        """Per query, the trial numbers whose key ``done`` does not hold."""
+        numbers = np.arange(self.trials, dtype=np.int64)
+        out = []
+        for q, key, seeds in zip(self.env.queries, self.env_keys, self.seeds, strict=True):
+            held = done.contains(self.label, self.config_id, key,
+                                 np.full(self.trials, q.scenario_id, dtype=np.int64), numbers,
+                                 seeds)
+            out.append(numbers[~held])
+        return out
+
+    def specs(self, which: list[np.ndarray] | None = None, run: int = 0) -> Iterator[TrialSpec]:
+        """The TrialSpecs of trials ``which`` (per query, as ``missing`` gives; all when None);
+        ``run`` is the index of this run in the job manifest's provenance list."""
+        for i, q in enumerate(self.env.queries):
+            numbers = range(self.trials) if which is None else which[i].tolist()
+            if not len(numbers):
+                continue
+            octile, anyangle = self.references()[i]
+            seeds, env_seeds_ = self.seeds[i], self.env_seeds[i]
+            for t in numbers:
+                yield TrialSpec(**self._common, env=self.env_keys[i], query_index=i,
+                                scenario_id=q.scenario_id, trial=t, seed=int(seeds[t]),
+                                env_seed=int(env_seeds_[t]), optimal_length=octile,
+                                optimal_anyangle=anyangle, run=run)
+
+    def references(self) -> list[tuple[float, float]]:
+        """(octile optimum, any-angle optimum) per query, computed (or read) once."""
+        if self._refs is None:
+            self._refs = query_optima(self.env.queries, self.compute_anyangle,
+                                      self.anyangle_max_cells, self.reference_jobs)
+        return self._refs
+
+
 def expand_trials(planner_cls: type[Planner], params: Mapping[str, Any], env_cfg: Mapping[str, Any],
                   trials: int, base_seed: int = 0, timeout_s: float | None = None,
                   save_paths: bool = True, compute_anyangle: bool = True, smooth: str = "none",
                   label: str = "", run: int = 0, anyangle_max_cells: int = ANYANGLE_MAX_CELLS,
-                  reference_jobs: int = 1, env: Environment | None = None,
-                  references: bool = True) -> list[TrialSpec]:
-    """Every (scenario, trial) of one planner on one env, with seeds from the trial's identity.
-
-    ``label`` names a variant (e.g. tuned parameters) in the records; seeds follow the
-    planner's registered name, so a variant meets the same random streams as the defaults.
-    ``run`` is the index of this run in the job manifest's provenance list. The optima come
-    from ``optima.query_optima`` (cached; the missing ones on ``reference_jobs`` threads).
-    ``env``: the env ``env_cfg`` builds, if built already; ``references=False`` leaves the
-    optimal lengths NaN (``--dry-run`` counts trials and needs no optimum).
-    """
-    resolved = dict(planner_cls(**params).params)  # validated, defaults filled in
-    if smooth not in ("none", "bspline"):
-        raise ValueError(f"smooth = {smooth!r} is not allowed; expected 'none' or 'bspline'")
-    env = env if env is not None else build_environment(env_cfg)
-    name = planner_cls.name
-    keys = [env_key(env_cfg, env, q) for q in env.queries]
-    digest = config_id(name, resolved, env_cfg, smooth)
-    refs = (query_optima(env.queries, compute_anyangle, anyangle_max_cells, reference_jobs)
-            if references else [(math.nan, math.nan)] * len(env.queries))
-    params_json = json.dumps(resolved, sort_keys=True)
-    env_json = canonical_json(env_cfg)
-    return [TrialSpec(planner=name, planner_cls=planner_cls, params_json=params_json,
-                      env=keys[i], env_json=env_json, query_index=i, scenario_id=q.scenario_id,
-                      trial=t, seed=trial_seed(base_seed, name, keys[i], q.scenario_id, t),
-                      env_seed=env_seed(base_seed, keys[i], q.scenario_id, t),
-                      config_id=digest, timeout_s=timeout_s, save_paths=save_paths,
-                      optimal_length=refs[i][0], optimal_anyangle=refs[i][1], smooth=smooth,
-                      label=label, run=run)
-            for i, q in enumerate(env.queries) for t in range(trials)]
+                  reference_jobs: int = 1) -> list[TrialSpec]:
+    """Every (scenario, trial) of one planner on one env as a list (``JobTrials``, built)."""
+    job = JobTrials(planner_cls, params, env_cfg, trials, base_seed=base_seed,
+                    timeout_s=timeout_s, save_paths=save_paths,
+                    compute_anyangle=compute_anyangle, smooth=smooth, label=label,
+                    anyangle_max_cells=anyangle_max_cells, reference_jobs=reference_jobs)
+    return list(job.specs(run=run))
 
 
 _clients: dict[str | None, Any] = {}  # scheduler address -> this process's dask Client
