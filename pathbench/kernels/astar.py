@@ -8,7 +8,7 @@ import numba as nb
 import numpy as np
 
 from pathbench.kernels.heap import bits_key, heap_grow, heap_pop, heap_push, heap_rows
-from pathbench.kernels.octile import COST, DX, DY, move_masks, octile, padded, trace_back
+from pathbench.kernels.octile import COST, DX, DY, octile, padded, step_allowed, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
 
@@ -22,9 +22,9 @@ def astar_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int,
     there is none) and the number of expanded nodes. Allocates its arrays; planners reuse
     theirs with ``astar_workspace_search``, which this calls.
     """
-    moves = move_masks(padded(occ))
-    n = moves.size
-    return astar_workspace_search(moves, sx, sy, gx, gy, weight, np.empty(n),
+    pad = padded(occ)  # moves tested as in move_allowed: no O(cells) mask build per call
+    n = pad.size
+    return astar_workspace_search(pad, sx, sy, gx, gy, weight, np.empty(n),
                                   np.empty(n, np.int32), np.zeros(n, np.int32),
                                   heap_rows(1024), 1)
 
@@ -33,7 +33,9 @@ def astar_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int,
 def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int,
                            weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
                            heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
-    """``astar_search`` in caller-owned arrays; ``moves = octile.move_masks(padded(occ))``.
+    """``astar_search`` in caller-owned arrays; ``moves = octile.move_masks(padded(occ))``
+    (or ``padded(occ)`` itself, whose moves are then tested as the search makes them:
+    ``octile.step_allowed``; the same search).
 
     ``g`` (float64), ``parent`` and ``mark`` (int32) have ``moves.size`` entries, indexed
     like ``moves.ravel()``, and keep their contents between searches: ``mark[v] == stamp``
@@ -74,9 +76,8 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
         gn = g[node]
         while size + 8 > k1.shape[0]:  # room for this node's pushes
             k1, k2, items = heap_grow(k1, k2, items)
-        m = legal[node]
         for d in range(8):
-            if not (m >> d) & 1:  # octile.move_allowed, precomputed
+            if not step_allowed(legal, node, d, wp):  # octile.move_allowed
                 continue
             v = node + offset[d]
             mv = mark[v]

@@ -6,6 +6,8 @@ import math
 
 import numba as nb
 import numpy as np
+from numba.core import types
+from numba.extending import overload
 
 SQRT2 = math.sqrt(2.0)
 # Neighbour offsets: 4 straight moves first, then 4 diagonals.
@@ -66,6 +68,33 @@ def padded(occ: np.ndarray) -> np.ndarray:
     return out
 
 
+def step_allowed(moves: np.ndarray, p: int, d: int, wp: int) -> bool:
+    """May the search step in direction d from free padded cell ``p`` (flat index, row width
+    ``wp``)? Read from the flat ``move_masks`` (uint8), or tested on the flat padded grid
+    itself (bool) as ``move_allowed`` does: a search that allocates per call then builds no
+    masks for cells it never expands."""
+    if moves.dtype == np.uint8:
+        return bool((moves[p] >> d) & 1)
+    return _step_free(moves, p, d, wp)
+
+
+@nb.njit(cache=True, inline="always")
+def _step_free(blocked: np.ndarray, p: int, d: int, wp: int) -> bool:
+    """``move_allowed`` on the flat padded grid: the target free and, for a diagonal, both
+    side cells."""
+    return not (blocked[p + DY[d] * wp + DX[d]] or (
+        d >= 4 and (blocked[p + DX[d]] or blocked[p + DY[d] * wp])))
+
+
+@overload(step_allowed, inline="always")
+def _step_allowed_overload(moves, p, d, wp):
+    if moves.dtype == types.uint8:
+        return lambda moves, p, d, wp: (moves[p] >> d) & 1 != 0
+    if moves.dtype == types.boolean:
+        return lambda moves, p, d, wp: _step_free(moves, p, d, wp)
+    raise TypeError("step_allowed: moves must be uint8 masks or the bool padded grid")
+
+
 @nb.njit(cache=True)
 def move_masks(pad: np.ndarray) -> np.ndarray:
     """Legal moves of every cell of a padded grid (``padded``), uint8, shaped like ``pad``:
@@ -75,15 +104,14 @@ def move_masks(pad: np.ndarray) -> np.ndarray:
     hp, wp = pad.shape
     blocked = pad.reshape(-1)
     out = np.zeros(hp * wp, np.uint8)
-    offset = DY * wp + DX
     for y in range(1, hp - 1):
         for p in range(y * wp + 1, y * wp + wp - 1):  # the border keeps every step inside
             if blocked[p]:
                 continue
             m = 0
             for d in range(8):
-                if not (blocked[p + offset[d]] or (
-                        d >= 4 and (blocked[p + DX[d]] or blocked[p + DY[d] * wp]))):
+                if _step_free(blocked, p, d, wp):
                     m |= 1 << d
             out[p] = m
     return out.reshape(hp, wp)
+
