@@ -19,7 +19,6 @@ from pathbench.kernels.heap import (
     heap_new_bits,
     heap_pop,
     heap_push,
-    heap_rows,
 )
 from pathbench.kernels.jps import jps_search, jps_workspace_search
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
@@ -144,7 +143,7 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
     if len(free) == 0:
         return
     ws = SearchWorkspace(pb.Grid(occ))
-    ws.heap = heap_rows(1)
+    ws.heap = heap_new_bits(1)
     ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
     for _ in range(6):
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))

@@ -2,8 +2,8 @@
 
 Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_grow``
 doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
-(``heap_new_bits``, or the rows of ``heap_rows``, the storage a workspace keeps between
-searches): the functions compile for either, and integer keys compare faster.
+(``heap_new_bits``, also the storage a workspace keeps between searches): the functions
+compile for either, and integer keys compare faster.
 ``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
 whose keys are non-negative can use integer keys and pop in exactly the same order.
 
@@ -36,13 +36,6 @@ def heap_new_bits(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Empty heap storage with uint64 keys (see ``bits_key``): primary, secondary, items."""
     key = np.uint64
     return np.empty(capacity, key), np.empty(capacity, key), np.empty(capacity, np.int64)
-
-
-@nb.njit(cache=True)
-def heap_rows(capacity: int) -> np.ndarray:
-    """Heap storage with uint64 keys in one array, rows (primary, secondary, items): what a
-    workspace keeps between searches, passed as ``rows[0], rows[1], rows[2]``."""
-    return np.empty((3, capacity), np.uint64)
 
 
 @intrinsic

@@ -25,7 +25,7 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import bits_key, heap_grow, heap_pop, heap_push, heap_rows
+from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
 from pathbench.kernels.octile import DX, DY, octile, padded, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
@@ -165,12 +165,13 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     pad = padded(occ)
     n = pad.size
     return jps_workspace_search(pad, jump_table(pad), sx, sy, gx, gy, np.empty(n),
-                                np.empty(n, np.int32), np.zeros(n, np.int32), heap_rows(1024), 1)
+                                np.empty(n, np.int32), np.zeros(n, np.int32),
+                                heap_new_bits(1024), 1)
 
 
 @nb.njit(cache=True)
 def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, gx: int, gy: int,
-                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
+                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: tuple,
                          stamp: int) -> tuple[np.ndarray, int]:
     """``jps_search`` on ``pad = octile.padded(occ)`` and ``table = jump_table(pad)``, in
     caller-owned arrays of ``pad.size`` entries; ``g``, ``parent``, ``mark``, ``heap`` and
@@ -178,7 +179,7 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
     wp = pad.shape[1]
     blocked = pad.reshape(-1)
     closed = stamp + 1
-    k1, k2, items = heap[0], heap[1], heap[2]
+    k1, k2, items = heap
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
@@ -186,8 +187,7 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
     size = heap_push(k1, k2, items, 0, bits_key(octile(sx, sy, gx, gy)), ~bits_key(0.0), start)
     expansions = 0
     while size > 0:
-        item, _, size = heap_pop(k1, k2, items, size)
-        node = np.int64(item)
+        node, _, size = heap_pop(k1, k2, items, size)
         if mark[node] == closed:
             continue
         mark[node] = closed
@@ -226,7 +226,7 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
 @nb.njit(cache=True)
 def jps_workspace_path(pad: np.ndarray, table: np.ndarray, x0: float, y0: float, x1: float,
                        y1: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                       heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
+                       heap: tuple, stamp: int) -> tuple[np.ndarray, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
     returned as the world polyline the planner reports (start, every cell centre, goal,
     repeats dropped: ``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled
