@@ -15,10 +15,14 @@ from pathbench.geometry import tidy_path
 from pathbench.kernels.astar import astar_search, astar_workspace_search
 from pathbench.kernels.heap import (
     bits_key,
+    entry_heap,
+    entry_pop,
+    entry_push,
     heap_new,
     heap_new_bits,
     heap_pop,
     heap_push,
+    int_key,
 )
 from pathbench.kernels.jps import jps_search, jps_workspace_search
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
@@ -72,6 +76,20 @@ def run_heap(ops: list[tuple[float, float, int] | None], bits: bool) -> list[int
     return out
 
 
+def run_entry_heap(ops: list[tuple[float, float, int] | None]) -> list[int]:
+    """``run_heap`` on the interleaved storage with ``int_key`` keys."""
+    h = entry_heap(len(ops) + 1)
+    size, out = 0, []
+    for op in ops:
+        if op is not None:
+            a, b, item = op
+            size = entry_push(h, size, int_key(a), ~int_key(-b), item)
+        elif size:
+            item, size = entry_pop(h, size)
+            out.append(int(item))
+    return out
+
+
 small_keys = st.sampled_from([0.0, 1.0, 1.5, 2.0, 2.5, 3.0])  # many exact ties
 
 
@@ -82,12 +100,15 @@ def test_heap_pops_in_the_swapping_heaps_order(raw) -> None:
     expected = swap_heap_order(ops)
     assert run_heap(ops, bits=False) == expected
     assert run_heap(ops, bits=True) == expected
+    assert run_entry_heap(ops) == expected
 
 
 @given(st.floats(0.0, 1e300), st.floats(0.0, 1e300))
 def test_bits_key_orders_like_nonnegative_floats(a: float, b: float) -> None:
     assert (np.uint64(bits_key(a)) < np.uint64(bits_key(b))) == (a < b)
     assert (bits_key(a) == bits_key(b)) == (a == b)
+    assert (int_key(a) < int_key(b)) == (a < b)  # signed, as the interleaved heap compares
+    assert (~int_key(a) < ~int_key(b)) == (a > b)
 
 
 grids = arrays(np.bool_, st.tuples(st.integers(1, 12), st.integers(1, 12)),
@@ -143,7 +164,7 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
     if len(free) == 0:
         return
     ws = SearchWorkspace(pb.Grid(occ))
-    ws.heap = heap_new_bits(1)
+    ws.heap = entry_heap(1)
     ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
     for _ in range(6):
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))

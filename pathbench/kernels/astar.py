@@ -7,7 +7,7 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import COST, DX, DY, octile, padded, step_allowed, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
@@ -26,13 +26,13 @@ def astar_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int,
     n = pad.size
     return astar_workspace_search(pad, sx, sy, gx, gy, weight, np.empty(n),
                                   np.empty(n, np.int32), np.zeros(n, np.int32),
-                                  heap_new_bits(1024), 1)
+                                  entry_heap(1024), 1)
 
 
 @nb.njit(cache=True)
 def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int,
                            weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                           heap: tuple, stamp: int) -> tuple[np.ndarray, int]:
+                           heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
     """``astar_search`` in caller-owned arrays; ``moves = octile.move_masks(padded(occ))``
     (or ``padded(occ)`` itself, whose moves are then tested as the search makes them:
     ``octile.step_allowed``; the same search).
@@ -42,10 +42,10 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
     means v was reached in this search (so ``g[v]`` and ``parent[v]`` are valid),
     ``stamp + 1`` that it is closed, and anything smaller is left from an earlier search.
     So every entry of ``mark`` must be below ``stamp``: raise the stamp by 2 per search
-    and nothing is cleared between them. ``heap`` is ``heap.heap_new_bits`` storage, any
+    and nothing is cleared between them. ``heap`` is ``heap.entry_heap`` storage, any
     capacity (a search that fills it continues in a larger copy of its own). Same results
     as a search in fresh arrays. The heap compares the keys (f, -g) as integers
-    (``heap.bits_key``), which orders them like the floats since f, g >= 0.
+    (``heap.int_key``), which orders them like the floats since f, g >= 0.
     """
     if not weight >= 0.0:
         raise ValueError("astar: the heuristic weight must be >= 0")
@@ -53,16 +53,15 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
     legal = moves.reshape(-1)
     offset = DY * wp + DX
     closed = stamp + 1
-    k1, k2, items = heap
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
     mark[start] = stamp
     h0 = weight * octile(sx, sy, gx, gy)
-    size = heap_push(k1, k2, items, 0, bits_key(h0), ~bits_key(0.0), start)
+    size = entry_push(heap, 0, int_key(h0), ~int_key(0.0), start)
     expansions = 0
     while size > 0:
-        node, _, size = heap_pop(k1, k2, items, size)
+        node, size = entry_pop(heap, size)
         if mark[node] == closed:
             continue
         mark[node] = closed
@@ -73,8 +72,8 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
             return cells, expansions
         x, y = node % wp - 1, node // wp - 1
         gn = g[node]
-        while size + 8 > k1.shape[0]:  # room for this node's pushes
-            k1, k2, items = heap_grow(k1, k2, items)
+        while size + 8 > heap.shape[0]:  # room for this node's pushes
+            heap = entry_grow(heap)
         for d in range(8):
             if not step_allowed(legal, node, d, wp):  # octile.move_allowed
                 continue
@@ -88,14 +87,14 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
                 parent[v] = node
                 mark[v] = stamp
                 f = cand + weight * octile(x + DX[d], y + DY[d], gx, gy)
-                size = heap_push(k1, k2, items, size, bits_key(f), ~bits_key(cand), v)
+                size = entry_push(heap, size, int_key(f), ~int_key(cand), v)
     return np.empty((0, 2), np.int64), expansions
 
 
 @nb.njit(cache=True)
 def astar_workspace_path(moves: np.ndarray, x0: float, y0: float, x1: float, y1: float,
                          weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                         heap: tuple, stamp: int) -> tuple[np.ndarray, int]:
+                         heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
     """``astar_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
     returned as the world polyline the planners report: start, the cell centres, goal,
     repeats dropped (``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled

@@ -2,8 +2,9 @@
 
 Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_grow``
 doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
-(``heap_new_bits``, also the storage a workspace keeps between searches): the functions
-compile for either, and integer keys compare faster.
+(``heap_new_bits``): the functions compile for either, and integer keys compare faster.
+``entry_heap`` and its functions are the same heap with each entry's keys and item in
+one row (the storage the grid searches' workspaces keep).
 ``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
 whose keys are non-negative can use integer keys and pop in exactly the same order.
 
@@ -117,3 +118,68 @@ def heap_pop(k1: np.ndarray, k2: np.ndarray, items: np.ndarray,
             break
     k1[i], k2[i], items[i] = a1, a2, moving
     return item, key, size
+
+
+# The same heap with each entry's (primary, secondary, item) side by side in one int64
+# array of shape (capacity, 3): a sift step reads one cache line, not three. What the grid
+# searches' workspaces keep. Keys are ``int_key(x)`` (ascending) or ``~int_key(x)``
+# (descending), which compare as signed integers like the floats x >= 0 do.
+
+
+@nb.njit(cache=True, inline="always")
+def int_key(x: float) -> np.int64:
+    """``bits_key(x)`` as an int64: for x >= 0 its sign bit is 0, so signed comparisons of
+    ``int_key`` order like x, and of ``~int_key`` (all negative) in reverse."""
+    return np.int64(_float_bits(x))
+
+
+@nb.njit(cache=True)
+def entry_heap(capacity: int) -> np.ndarray:
+    """Empty interleaved heap storage: rows (primary key, secondary key, item), int64."""
+    return np.empty((capacity, 3), np.int64)
+
+
+@nb.njit(cache=True)
+def entry_grow(h: np.ndarray) -> np.ndarray:
+    """A copy of interleaved heap storage with twice the capacity."""
+    out = np.empty((2 * h.shape[0], 3), h.dtype)
+    out[:h.shape[0]] = h
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def entry_push(h: np.ndarray, size: int, key1: int, key2: int, item: int) -> int:
+    """``heap_push`` on interleaved storage (``entry_heap``): same comparisons, same array."""
+    i = np.uint64(size)
+    while i > _0:
+        parent = (i - _1) >> _1
+        if _before(key1, key2, h[parent, 0], h[parent, 1]):
+            h[i, 0], h[i, 1], h[i, 2] = h[parent, 0], h[parent, 1], h[parent, 2]
+            i = parent
+        else:
+            break
+    h[i, 0], h[i, 1], h[i, 2] = key1, key2, item
+    return size + 1
+
+
+@nb.njit(cache=True, inline="always")
+def entry_pop(h: np.ndarray, size: int) -> tuple[int, int]:
+    """``heap_pop`` on interleaved storage: removes the smallest entry; (item, new size)."""
+    item = h[0, 2]
+    size -= 1
+    n = np.uint64(size)
+    a1, a2, moving = h[n, 0], h[n, 1], h[n, 2]
+    i = _0
+    child = _1
+    while child < n:
+        right = child + _1
+        if right < n and _before(h[right, 0], h[right, 1], h[child, 0], h[child, 1]):
+            child = right
+        if _before(h[child, 0], h[child, 1], a1, a2):
+            h[i, 0], h[i, 1], h[i, 2] = h[child, 0], h[child, 1], h[child, 2]
+            i = child
+            child = _2 * i + _1
+        else:
+            break
+    h[i, 0], h[i, 1], h[i, 2] = a1, a2, moving
+    return item, size

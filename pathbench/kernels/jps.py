@@ -25,7 +25,7 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import bits_key, heap_grow, heap_new_bits, heap_pop, heap_push
+from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import DX, DY, octile, padded, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
@@ -166,12 +166,12 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     n = pad.size
     return jps_workspace_search(pad, jump_table(pad), sx, sy, gx, gy, np.empty(n),
                                 np.empty(n, np.int32), np.zeros(n, np.int32),
-                                heap_new_bits(1024), 1)
+                                entry_heap(1024), 1)
 
 
 @nb.njit(cache=True)
 def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, gx: int, gy: int,
-                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: tuple,
+                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
                          stamp: int) -> tuple[np.ndarray, int]:
     """``jps_search`` on ``pad = octile.padded(occ)`` and ``table = jump_table(pad)``, in
     caller-owned arrays of ``pad.size`` entries; ``g``, ``parent``, ``mark``, ``heap`` and
@@ -179,15 +179,14 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
     wp = pad.shape[1]
     blocked = pad.reshape(-1)
     closed = stamp + 1
-    k1, k2, items = heap
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
     mark[start] = stamp
-    size = heap_push(k1, k2, items, 0, bits_key(octile(sx, sy, gx, gy)), ~bits_key(0.0), start)
+    size = entry_push(heap, 0, int_key(octile(sx, sy, gx, gy)), ~int_key(0.0), start)
     expansions = 0
     while size > 0:
-        node, _, size = heap_pop(k1, k2, items, size)
+        node, size = entry_pop(heap, size)
         if mark[node] == closed:
             continue
         mark[node] = closed
@@ -199,8 +198,8 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
         x, y = node % wp, node // wp
         px = _sign(x - parent[node] % wp)
         py = _sign(y - parent[node] // wp)
-        while size + 8 > k1.shape[0]:  # room for this node's pushes
-            k1, k2, items = heap_grow(k1, k2, items)
+        while size + 8 > heap.shape[0]:  # room for this node's pushes
+            heap = entry_grow(heap)
         for d in range(8):
             ex, ey = DX[d], DY[d]
             if not _successor(blocked, node, wp, px, py, ex, ey):
@@ -217,16 +216,15 @@ def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, g
                 g[jp] = cand
                 parent[jp] = node
                 mark[jp] = stamp
-                size = heap_push(k1, k2, items, size,
-                                 bits_key(cand + octile(jx - 1, jy - 1, gx, gy)),
-                                 ~bits_key(cand), jp)
+                size = entry_push(heap, size, int_key(cand + octile(jx - 1, jy - 1, gx, gy)),
+                                  ~int_key(cand), jp)
     return np.empty((0, 2), np.int64), expansions
 
 
 @nb.njit(cache=True)
 def jps_workspace_path(pad: np.ndarray, table: np.ndarray, x0: float, y0: float, x1: float,
                        y1: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                       heap: tuple, stamp: int) -> tuple[np.ndarray, int]:
+                       heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
     returned as the world polyline the planner reports (start, every cell centre, goal,
     repeats dropped: ``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled

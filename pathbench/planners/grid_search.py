@@ -14,7 +14,7 @@ import numpy as np
 
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_workspace_path
-from pathbench.kernels.heap import heap_new_bits
+from pathbench.kernels.heap import entry_heap
 from pathbench.kernels.jps import jump_table
 from pathbench.kernels.octile import move_masks, padded
 from pathbench.kernels.polyline import tidy_polyline
@@ -61,7 +61,7 @@ class SearchWorkspace(StampedMarks):
     the legal moves of its cells (``octile.move_masks``); ``g`` (float64), ``parent`` and
     ``mark`` (int32) have one entry per padded cell and are never cleared (``StampedMarks``).
     ``heap`` is the open
-    list's storage (``heap.heap_new_bits``), room for one entry per padded cell; only the part
+    list's storage (``heap.entry_heap``), room for one entry per padded cell; only the part
     a search uses is ever touched. JPS also reads ``jumps()``, the grid's straight jump
     distances, made on first use. Holds a reference to its grid, so a workspace is never
     matched to another grid that reuses the id of a dead one.
@@ -75,7 +75,7 @@ class SearchWorkspace(StampedMarks):
         super().__init__(n)
         self.g = np.empty(n)
         self.parent = np.empty(n, np.int32)
-        self.heap = heap_new_bits(n + 8)
+        self.heap = entry_heap(n + 8)
         self._jumps: np.ndarray | None = None
 
     def jumps(self) -> np.ndarray:
