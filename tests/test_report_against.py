@@ -6,23 +6,16 @@ trial's expansions grow, whatever the machine's load, so the flag does not hang 
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from cli_run import run_module as _run
 
 ACO = ["planner=aco", "env=movingai", "runner.trials=1", "planner.params.n_ants=5",
        "runner.progress=false"]
-
-
-def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    res = subprocess.run([sys.executable, "-m", *args], cwd=cwd, capture_output=True, text=True,
-                         env=dict(os.environ), timeout=900)
-    assert res.returncode == 0, res.stderr
-    return res
 
 
 @pytest.fixture(scope="module")

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_run import run_module as _run
 from PIL import Image
 
 import pathbench as pb
@@ -17,13 +17,6 @@ from pathbench.kernels.expansion_order import expansion_order
 from pathbench.maps.generators import uniform_random
 from pathbench.report.animate import animate_trial, expansion_batches, frame_times
 from pathbench.results import load_sweep
-
-
-def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    res = subprocess.run([sys.executable, "-m", *args], cwd=cwd, capture_output=True, text=True,
-                         env=dict(os.environ), timeout=900)
-    assert res.returncode == 0, res.stderr
-    return res
 
 
 @pytest.fixture(scope="module")
