@@ -88,7 +88,7 @@ def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> Jo
 
 
 def count_jobs(argv: list[str]) -> list[JobCount]:
-    """Every job ``pathbench ARGV`` would run (ARGV as expanded by cli.expand_arguments),
+    """Every job ``pathbench ARGV`` would run (ARGV as expanded by arguments.expand_arguments),
     each checked as before a run (a bad setting raises its one-line PathbenchError)."""
     from pathbench.errors import ConfigError, PathbenchError
     from pathbench.settings import check_job
@@ -132,7 +132,7 @@ def render(jobs: list[JobCount]) -> str:
 
 def main() -> None:
     """``python -m pathbench.dry_run ARGS``: the counts as JSON, one object per job."""
-    from pathbench.cli import expand_arguments, register_plugin_planner_configs
+    from pathbench.arguments import expand_arguments, register_plugin_planner_configs
     from pathbench.console import reporting_errors
 
     register_plugin_planner_configs()

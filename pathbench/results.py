@@ -26,7 +26,7 @@ TRIALS_FILE = "trials.parquet"  # a job's trials, compacted once at the end of e
 PARTS_DIR = "trials.parts"  # part-NNNNNN.parquet: what each flush appended since
 MANIFEST_FILE = "manifest.json"
 # major.minor: a reader refuses a newer major version (docs/architecture.md, "The trial record").
-SCHEMA_VERSION = "2.0"
+SCHEMA_VERSION = "2.1"
 _METADATA_KEY = b"pathbench_schema"
 _PARTS_KEY = b"pathbench_parts_through"  # in a compacted file: the last part number it holds
 LOCK_FILE = ".trials.lock"  # a run holds it (fcntl.flock) while it reads and extends the store

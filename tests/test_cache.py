@@ -15,7 +15,7 @@ from test_cli import pathbench_cli
 
 import pathbench as pb
 from pathbench import cache
-from pathbench.envs import Query, build_environment
+from pathbench.envs import Query
 from pathbench.maps.generators import generate, generate_cached
 from pathbench.optima import query_optima, reference_key
 from pathbench.reference import anyangle_optimum, octile_optimum
@@ -149,7 +149,7 @@ def test_concurrent_writers_of_one_key_never_leave_a_torn_entry(tmp_path: Path) 
 def test_the_cap_gives_a_not_computed_any_angle_optimum_with_its_reason(cache_dir) -> None:
     from pathbench.job_manifest import job_manifest
     from pathbench.planners.registry import planner_class
-    from pathbench.runner import expand_trials
+    from pathbench.runner import JobTrials, expand_trials
 
     env_cfg = {"name": "capped", "kind": "static", "source": "generator",
                "generator": "uniform_random", "params": MAP, "n_maps": 2}
@@ -158,18 +158,21 @@ def test_the_cap_gives_a_not_computed_any_angle_optimum_with_its_reason(cache_di
     assert all(math.isnan(s.optimal_anyangle) and math.isfinite(s.optimal_length)
                for s in specs)
     config = {"runner": {"anyangle_reference": True, "anyangle_max_cells": 319}}
-    queries = job_manifest(build_environment(env_cfg), env_cfg, config, specs)["queries"]
+    job = JobTrials(planner_class("astar"), {}, env_cfg, 1, anyangle_max_cells=319)
+    queries = job_manifest(job, env_cfg, config)["queries"]
     assert {q["anyangle_status"] for q in queries} == {
         "not computed: the map has 320 cells, more than runner.anyangle_max_cells = 319"}
     specs = expand_trials(planner_class("astar"), {}, env_cfg, trials=1,
                           anyangle_max_cells=20 * 16)
     assert all(s.optimal_anyangle <= s.optimal_length + 1e-9 for s in specs)
     config["runner"]["anyangle_max_cells"] = 320
-    queries = job_manifest(build_environment(env_cfg), env_cfg, config, specs)["queries"]
+    job = JobTrials(planner_class("astar"), {}, env_cfg, 1, anyangle_max_cells=320)
+    queries = job_manifest(job, env_cfg, config)["queries"]
     assert {q["anyangle_status"] for q in queries} == {"computed"}
 
 
-def test_a_sweeps_second_job_and_a_resume_read_the_optima(tmp_path: Path, monkeypatch) -> None:
+def test_a_sweeps_second_job_reads_the_optima_and_a_resume_needs_none(tmp_path: Path,
+                                                                     monkeypatch) -> None:
     """Two planners on one generated env: the optima are computed by one job and read by
     the other (they may run at once: the cache lock makes one wait); a resume computes
     none, and a third planner's job runs its trials without drawing a map again."""
@@ -196,7 +199,7 @@ def test_a_sweeps_second_job_and_a_resume_read_the_optima(tmp_path: Path, monkey
 
     again = pathbench_cli(*args, cwd=tmp_path, env={})
     assert again.returncode == 0, again.stderr
-    assert again.stdout.count("reference optima: 0 computed, 6 read from the cache") == 2
+    assert "reference optima:" not in again.stdout  # nothing to run: no optimum is needed
     assert {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")} == entries
 
     for entry in (sweep / ".cache" / "map").rglob("*.npz"):  # mark what the cache holds

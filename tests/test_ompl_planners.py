@@ -34,7 +34,7 @@ def _queries():
     for env in (paper.env1(), paper.env2()):
         yield env.name, env.grid, env.start, env.goal
     grid = load_map(DATA / "random-32-32-20.map")
-    for sc in load_scenarios(DATA / "random-32-32-20-random-1.scen", grid)[-2:]:  # the longest
+    for sc in load_scenarios(DATA / "random-32-32-20.map.scen", grid)[-2:]:  # the longest
         yield f"random-32-32-20#{sc.index}", grid, sc.start, sc.goal
 
 
