@@ -50,8 +50,9 @@ def test_every_successful_replan_is_in_the_record(runs):
 
 
 def test_a_search_animates_its_expansions_in_order(runs):
-    file, frames, row = animate_trial(runs / "static", "scenario_id=1", runs / "search.gif")
-    assert frames == len(expansion_batches(int(row["expansions"])))
+    file, frames, row = animate_trial(runs / "static", "scenario_id=1", runs / "search.gif",
+                                      max_frames=30)  # the CLI call below draws the default
+    assert frames == len(expansion_batches(int(row["expansions"]), max_frames=30))
     assert Image.open(file).n_frames == frames
     default = _run("pathbench.report.cli", "static", "--animate", "planner=dijkstra", cwd=runs)
     assert "static/report/animations/dijkstra_movingai_random-32-32-20_s0_t0.gif" in (
