@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
-import math
 import os
 import resource
 import statistics
@@ -33,25 +32,8 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "movingai"
-
-
-def unpruned_anyangle(grid, s, g) -> float:
-    """The visibility search with no bound and one bucket (the search before this change)."""
-    from pathbench.kernels.visibility import bucket_corners, convex_corners, visibility_astar
-
-    corners = convex_corners(grid.occupancy)
-    k, side = len(corners), max(grid.width, grid.height) + 1
-    order, first, nx = bucket_corners(corners, grid.width, grid.height, side)
-    vx = np.concatenate([corners[:, 0], [s[0], g[0]]]).astype(float)
-    vy = np.concatenate([corners[:, 1], [s[1], g[1]]]).astype(float)
-    bx = np.concatenate([corners[:, 2], [0, 0]]).astype(float)
-    by = np.concatenate([corners[:, 3], [0, 0]]).astype(float)
-    return visibility_astar(grid.occupancy, vx, vy, bx, by, k, k + 1, math.inf, order, first,
-                            nx, side)[0]
 
 
 def reference_optima(n: int, jobs: list[int], repeats: int) -> None:
@@ -59,6 +41,7 @@ def reference_optima(n: int, jobs: list[int], repeats: int) -> None:
     from pathbench import cache
     from pathbench.envs import Query
     from pathbench.optima import query_optima
+    from pathbench.reference import unpruned_anyangle
 
     grid = pb.load_map(DATA / "random-64-64-20.map")
     scen = pb.load_scenarios(DATA / "random-64-64-20-random-1.scen", grid)[:n]
@@ -111,6 +94,7 @@ def _median(runs: list[tuple[float, float]]) -> str:
 _CHILD = """
 import resource, sys, time
 from pathbench.maps.generators import generate, generate_cached
+from pathbench.reference import unpruned_anyangle
 base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 t = time.perf_counter()
 fn = generate_cached if sys.argv[1] == "cached" else generate
@@ -140,7 +124,7 @@ def generated_map(side: int, repeats: int) -> None:
 
 def single_queries(sides: list[int]) -> None:
     from pathbench.maps.generators import generate
-    from pathbench.reference import anyangle_optimum
+    from pathbench.reference import anyangle_optimum, unpruned_anyangle
 
     if not sides:
         return

@@ -44,6 +44,24 @@ def octile_optimum(grid: Grid, start: object, goal: object) -> float:
     return path_length(cells_to_path(cells, s, g))
 
 
+def visibility_vertices(corners: np.ndarray, s: np.ndarray,
+                        g: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(x, y, bisector x, bisector y) of the visibility graph's vertices: the convex corners
+    (``kernels.visibility.convex_corners``), then start and goal (no bisector)."""
+    return tuple(np.concatenate([corners[:, j].astype(float), ends])
+                 for j, ends in enumerate(([s[0], g[0]], [s[1], g[1]], [0.0, 0.0], [0.0, 0.0])))
+
+
+def unpruned_anyangle(grid: Grid, s: np.ndarray, g: np.ndarray) -> float:
+    """The any-angle optimum by the visibility search with no bound and one bucket (the
+    search before the octile/Theta* bound and the buckets): the pruned one's check."""
+    corners = convex_corners(grid.occupancy)
+    k, side = len(corners), max(grid.width, grid.height) + 1
+    order, first, nx = bucket_corners(corners, grid.width, grid.height, side)
+    return visibility_astar(grid.occupancy, *visibility_vertices(corners, s, g), k, k + 1,
+                            math.inf, order, first, nx, side)[0]
+
+
 def anyangle_optimum(grid: Grid, start: object, goal: object, return_path: bool = False,
                      octile: float | None = None) -> float | tuple[float, np.ndarray]:
     """Exact length of the shortest path from ``start`` to ``goal`` through free space.
@@ -66,10 +84,7 @@ def anyangle_optimum(grid: Grid, start: object, goal: object, return_path: bool 
     occ = grid.occupancy
     corners = convex_corners(occ)
     k = len(corners)
-    vx = np.concatenate([corners[:, 0].astype(float), [s[0], g[0]]])
-    vy = np.concatenate([corners[:, 1].astype(float), [s[1], g[1]]])
-    bx = np.concatenate([corners[:, 2].astype(float), [0.0, 0.0]])
-    by = np.concatenate([corners[:, 3].astype(float), [0.0, 0.0]])
+    vx, vy, bx, by = visibility_vertices(corners, s, g)
     order, first, nx = bucket_corners(corners, grid.width, grid.height, BUCKET)
     theta, _ = theta_star_search(occ, float(s[0]), float(s[1]), float(g[0]), float(g[1]), False)
     upper = min(octile, path_length(theta)) if len(theta) else octile

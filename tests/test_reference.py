@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import pathbench as pb
 from pathbench.geometry import path_length
 from pathbench.kernels.line_of_sight import point_free, segment_free
-from pathbench.reference import anyangle_optimum, octile_optimum
+from pathbench.reference import anyangle_optimum, octile_optimum, unpruned_anyangle
 
 Point = tuple[float, float]
 
@@ -167,23 +167,6 @@ def test_octile_optimum_matches_movingai_lengths(movingai_dir: Path, name: str) 
         assert math.dist(sc.start, sc.goal) - 1e-9 <= anyangle <= octile + 1e-9
 
 
-def _unpruned_anyangle(grid: pb.Grid, s: Point, g: Point) -> float:
-    """The visibility search with no bound and one bucket: every corner is tried from every
-    expanded vertex (the search before the octile/Theta* bound and the buckets)."""
-    from pathbench.kernels.visibility import bucket_corners, convex_corners, visibility_astar
-
-    corners = convex_corners(grid.occupancy)
-    k = len(corners)
-    side = max(grid.width, grid.height) + 1
-    order, first, nx = bucket_corners(corners, grid.width, grid.height, side)
-    vx = np.concatenate([corners[:, 0], [s[0], g[0]]]).astype(float)
-    vy = np.concatenate([corners[:, 1], [s[1], g[1]]]).astype(float)
-    bx = np.concatenate([corners[:, 2], [0, 0]]).astype(float)
-    by = np.concatenate([corners[:, 3], [0, 0]]).astype(float)
-    return visibility_astar(grid.occupancy, vx, vy, bx, by, k, k + 1, math.inf, order, first,
-                            nx, side)[0]
-
-
 @settings(max_examples=300, deadline=None)
 @given(queries(max_side=24))
 def test_bounded_bucketed_search_equals_the_unpruned_one(query) -> None:
@@ -191,7 +174,7 @@ def test_bounded_bucketed_search_equals_the_unpruned_one(query) -> None:
     a shortest path: the length is the unpruned search's, to 1e-9, on maps up to 24 x 24."""
     grid, s, g = query
     length = anyangle_optimum(grid, s, g)
-    unpruned = _unpruned_anyangle(grid, s, g)
+    unpruned = unpruned_anyangle(grid, s, g)
     assert (length == math.inf) == (unpruned == math.inf)
     if length < math.inf:
         assert length == pytest.approx(unpruned, rel=1e-9, abs=1e-9)
@@ -203,5 +186,5 @@ def test_bounded_search_on_a_movingai_map(movingai_dir: Path) -> None:
     grid = pb.load_map(movingai_dir / "random-64-64-20.map")
     for sc in pb.load_scenarios(movingai_dir / "random-64-64-20-random-1.scen", grid)[::25]:
         s, g = tuple(sc.start), tuple(sc.goal)
-        assert anyangle_optimum(grid, s, g) == pytest.approx(_unpruned_anyangle(grid, s, g),
+        assert anyangle_optimum(grid, s, g) == pytest.approx(unpruned_anyangle(grid, s, g),
                                                              rel=1e-9, abs=1e-9)
