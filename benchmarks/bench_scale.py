@@ -175,14 +175,14 @@ def real(n: int, keep: Path | None, summary: bool) -> None:
                 f"hydra.run.dir={folder}"]
         fresh, _ = _run_child(argv, summary)
         before = _snapshot(folder)
-        again, _ = _run_child(argv, summary)
+        again, again_wall = _run_child(argv, summary)
         changed = sorted(k for k, v in _snapshot(folder).items() if before.get(k) != v)
         print(f"real N={n:>9,d}: {1e6 * fresh['run_job_s'] / n:8.1f} us/trial "
               f"({1e6 * fresh['run_job_cpu_s'] / n:6.1f} us parent CPU), flush share "
               f"{100 * fresh['flush_s'] / fresh['run_job_s']:5.1f} %, peak RSS "
               f"{fresh['rss_after_job_mb']:6.0f} MB (job) {fresh['rss_at_exit_mb']:6.0f} MB "
               f"(at exit{'' if summary else ', no summary'}); resume: run_job "
-              f"{again['run_job_s']:6.2f} s, peak RSS "
+              f"{again['run_job_s']:6.2f} s (whole process {again_wall:5.1f} s), peak RSS "
               f"{again['rss_at_exit_mb']:5.0f} MB, changed: {', '.join(changed) or 'nothing'}",
               flush=True)
 
