@@ -94,6 +94,10 @@ SCHEMA: dict[str, str] = {
     "expansions_per_replan": "float64",  # mean grid-search expansions per re-plan (dynamic)
 }
 
+# The per-trial lists: most of a trials table's memory once read into pandas (Python lists
+# per row); summaries leave them out (``load_sweep(..., without=LIST_COLUMNS)``).
+LIST_COLUMNS = ("convergence", "path_x", "path_y", "path_t")
+
 # A trial's identity for resume: the same configuration, query, trial and seed.
 KEY = ("planner", "config_id", "env", "scenario_id", "trial", "seed")  # env: a suite's map
 
@@ -155,17 +159,19 @@ def write_trials(frame: pd.DataFrame, directory: str | os.PathLike,
     return target
 
 
-def read_trials(path: str | os.PathLike, columns: Sequence[str] | None = None) -> pd.DataFrame:
+def read_trials(path: str | os.PathLike, columns: Sequence[str] | None = None,
+                without: Sequence[str] = ()) -> pd.DataFrame:
     """One job's trials: a trials file, or a job folder (its compacted trials.parquet plus the
-    part files a killed run left, each row once); only ``columns`` when given.
+    part files a killed run left, each row once); only ``columns`` when given, and none of
+    ``without``.
 
     SchemaVersionError when a file was written with another major schema version,
     UnreadableTrialsError when one is no parquet file at all.
     """
     p = Path(path)
     if not p.is_dir():
-        return _read_file(p, columns).to_pandas()
-    tables = [_read_file(f, columns).to_pandas() for f in job_files(p)]
+        return _read_file(p, columns, without).to_pandas()
+    tables = [_read_file(f, columns, without).to_pandas() for f in job_files(p)]
     if not tables:
         raise FileNotFoundError(f"no {TRIALS_FILE} and no {PARTS_DIR} in {p}")
     return pd.concat(tables, ignore_index=True) if len(tables) > 1 else tables[0]
@@ -185,8 +191,10 @@ def _open_file(p: Path) -> Any:
     return pf
 
 
-def _read_file(p: Path, columns: Sequence[str] | None = None) -> Any:
+def _read_file(p: Path, columns: Sequence[str] | None = None, without: Sequence[str] = ()) -> Any:
     pf = _open_file(p)
+    if without:
+        columns = [c for c in (columns or pf.schema_arrow.names) if c not in without]
     try:
         return pf.read(columns=list(columns) if columns is not None else None)
     except (OSError, ValueError) as exc:
@@ -228,13 +236,15 @@ def sweep_roots(files: Iterable[Path]) -> list[Path]:
 
 
 def load_sweep(directory: str | os.PathLike, merge: bool = False,
-               exclude: str | os.PathLike | None = None) -> pd.DataFrame:
+               exclude: str | os.PathLike | None = None,
+               without: Sequence[str] = ()) -> pd.DataFrame:
     """Every trial of one sweep (or run) folder as one tidy DataFrame.
 
     Adds ``job`` (the job folder relative to ``directory``). Raises FileNotFoundError
     naming the folder when it holds no trials, and ValueError naming the sweeps when it
     holds several (``merge=True`` reads them together). An unreadable file is left out
-    with a warning naming it; ``exclude`` leaves out one job folder.
+    with a warning naming it; ``exclude`` leaves out one job folder, ``without`` columns
+    (e.g. ``LIST_COLUMNS``).
     """
     root = Path(directory)
     skip = Path(exclude).resolve() if exclude is not None else None
@@ -255,7 +265,7 @@ def load_sweep(directory: str | os.PathLike, merge: bool = False,
     for job in jobs:
         for f in job_files(job):
             try:
-                frame = read_trials(f)
+                frame = read_trials(f, without=without)
             except UnreadableTrialsError as exc:
                 log.warning("left out: %s", exc)
                 continue

@@ -10,7 +10,15 @@ import pytest
 
 from pathbench import resume_keys
 from pathbench.planners.registry import planner_class
-from pathbench.results import KEY, PARTS_DIR, TRIALS_FILE, TrialStore, load_sweep, read_trials
+from pathbench.results import (
+    KEY,
+    LIST_COLUMNS,
+    PARTS_DIR,
+    TRIALS_FILE,
+    TrialStore,
+    load_sweep,
+    read_trials,
+)
 from pathbench.resume_keys import ResumeKeys
 from pathbench.runner import JobTrials
 from pathbench.trial import base_record
@@ -116,6 +124,16 @@ def test_load_sweep_counts_each_row_of_every_job_once(tmp_path):
     trials = load_sweep(tmp_path)
     assert trials.groupby("job").size().to_dict() == {"0": 3, "1": 4}
     assert trials.duplicated(["job", *KEY]).sum() == 0
+
+
+def test_load_sweep_without_the_list_columns_reads_the_same_rows(tmp_path):
+    run(tmp_path / "0", range(3))  # compacted
+    store = TrialStore(tmp_path / "0", flush_every_s=0.0).__enter__()
+    store.add([record(3)])  # and a part
+    store._unlock()
+    full, lean = load_sweep(tmp_path), load_sweep(tmp_path, without=LIST_COLUMNS)
+    assert "convergence" in full and not set(LIST_COLUMNS) & set(lean)
+    assert lean.equals(full.drop(columns=[c for c in LIST_COLUMNS if c in full]))
 
 
 TINY = {"name": "tiny", "kind": "static", "source": "generator", "generator": "uniform_random",

@@ -17,7 +17,7 @@ def print_summary(directory: str | Path, sweep: Sweep | None = None) -> Path | N
     folder = Path(directory)
     if sweep is None:
         try:
-            sweep = load(folder, with_maps=False)
+            sweep = load(folder, with_maps=False, with_lists=False)
         except FileNotFoundError:
             print(f"no trials were recorded under {folder}")
             return None

@@ -19,7 +19,7 @@ import pandas as pd
 
 from pathbench.analysis.identity import prepare
 from pathbench.manifest import decode_map, read_manifest
-from pathbench.results import load_sweep
+from pathbench.results import LIST_COLUMNS, load_sweep
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,13 +59,16 @@ def _inside(root: Path, job: str) -> Path:
     return folder
 
 
-def load(directory: str | Path, with_maps: bool = True, merge: bool = False) -> Sweep:
+def load(directory: str | Path, with_maps: bool = True, merge: bool = False,
+         with_lists: bool = True) -> Sweep:
     """A sweep folder as a :class:`Sweep`; FileNotFoundError (naming it) when it holds no
-    trials, ValueError when it holds several sweeps and ``merge`` is False."""
+    trials, ValueError when it holds several sweeps and ``merge`` is False. ``with_lists``
+    False leaves out the per-trial paths and curves (``LIST_COLUMNS``), which a summary does
+    not read and which take most of the memory."""
     root = Path(directory)
     if not root.is_dir():
         raise FileNotFoundError(f"{root} is not a folder: expected a pathbench sweep or run folder")
-    raw = load_sweep(root, merge=merge)
+    raw = load_sweep(root, merge=merge, without=() if with_lists else LIST_COLUMNS)
     manifests: dict[str, dict[str, Any]] = {}
     notes: list[str] = []
     for job in sorted(raw["job"].astype(str).unique()):
