@@ -170,11 +170,23 @@ def read_trials(path: str | os.PathLike, columns: Sequence[str] | None = None,
     """
     p = Path(path)
     if not p.is_dir():
-        return _read_file(p, columns, without).to_pandas()
-    tables = [_read_file(f, columns, without).to_pandas() for f in job_files(p)]
+        return _to_pandas(_read_file(p, columns, without))
+    tables = [_to_pandas(_read_file(f, columns, without)) for f in job_files(p)]
     if not tables:
         raise FileNotFoundError(f"no {TRIALS_FILE} and no {PARTS_DIR} in {p}")
     return pd.concat(tables, ignore_index=True) if len(tables) > 1 else tables[0]
+
+
+def _to_pandas(table: Any) -> pd.DataFrame:
+    """An Arrow table read for this call as a DataFrame, freeing each column once converted
+    and keeping one block per column: at 1M trials 820 instead of 1010 MB peak, in 2.6
+    instead of 9.7 s (benchmarks, "A million trials through the real command")."""
+    import pyarrow as pa
+
+    frame = table.to_pandas(self_destruct=True, split_blocks=True)
+    del table
+    pa.default_memory_pool().release_unused()
+    return frame
 
 
 def _open_file(p: Path) -> Any:

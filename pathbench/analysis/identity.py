@@ -13,6 +13,7 @@ import json
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from pathbench.analysis.metrics import measured
@@ -58,20 +59,23 @@ def _label_column(trials: pd.DataFrame, name_col: str, config_col: str,
     return labels
 
 
-def prepare(trials: pd.DataFrame, env_configs: Mapping[str, str] | None = None) -> pd.DataFrame:
+def prepare(trials: pd.DataFrame, env_configs: Mapping[str, str] | None = None,
+            copy: bool = True) -> pd.DataFrame:
     """Labelled, sorted copy of a trials table.
 
     ``env`` and ``planner`` become labels (variants named), the raw names kept in
     ``env_name`` / ``planner_name``; ``env_config`` holds each job's env config (JSON), when
     known; ``measured`` marks the trials whose metrics count (successes, and on dynamic envs
     travels that reached the goal with collisions: the paper reports those too).
+    ``copy`` False labels ``trials`` itself (a table read for this call: saves a copy).
     """
-    t = trials.copy()
+    t = trials.copy() if copy else trials
     t["env_name"] = t["env"].astype(str)
     t["planner_name"] = t["planner"].astype(str)
     jobs = t["job"].astype(str) if "job" in t else pd.Series("", index=t.index)
     known = dict(env_configs or {})
-    t["env_config"] = [known.get(j, "{}") for j in jobs]
+    codes, names = pd.factorize(jobs)  # few jobs, many rows
+    t["env_config"] = np.array([known.get(j, "{}") for j in names], dtype=object)[codes]
     t["planner_params"] = t["planner_params"].fillna("{}").astype(str)
     t["env"] = _label_column(t, "env_name", "env_config", unknown="{}")
     t["planner"] = _label_column(t, "planner_name", "planner_params")

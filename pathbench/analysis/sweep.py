@@ -78,7 +78,7 @@ def load(directory: str | Path, with_maps: bool = True, merge: bool = False,
             notes.append(f"job {job}: no manifest.json; its maps and provenance are unknown")
     configs = {job: json.dumps(m.get("env_config", {}), sort_keys=True)
                for job, m in manifests.items()}
-    sweep = Sweep(prepare(raw, configs), notes=notes,
+    sweep = Sweep(prepare(raw, configs, copy=False), notes=notes,
                   runs={job: list(m.get("runs", [])) for job, m in manifests.items()})
     if with_maps:
         _attach_maps(sweep, manifests)
