@@ -203,11 +203,19 @@ def _open_file(p: Path) -> Any:
     return pf
 
 
-def _read_file(p: Path, columns: Sequence[str] | None = None, without: Sequence[str] = ()) -> Any:
+def _read_file(p: Path, columns: Sequence[str] | None = None, without: Sequence[str] = (),
+               dictionary: Sequence[str] = ()) -> Any:
+    """A trials file's Table; ``dictionary`` string columns stay dictionary-encoded (a key
+    column of a million rows is then a few values and their indices, not a million strings)."""
+    import pyarrow.parquet as pq
+
     pf = _open_file(p)
     if without:
         columns = [c for c in (columns or pf.schema_arrow.names) if c not in without]
+    encoded = [c for c in dictionary if c in pf.schema_arrow.names]
     try:
+        if encoded:
+            pf = pq.ParquetFile(p, read_dictionary=encoded)
         return pf.read(columns=list(columns) if columns is not None else None)
     except (OSError, ValueError) as exc:
         raise UnreadableTrialsError(f"{p} is not a readable parquet file "
@@ -502,7 +510,8 @@ def read_columns(directory: str | os.PathLike, columns: Sequence[str]) -> Any:
     files = job_files(Path(directory))
     if not files:
         raise FileNotFoundError(f"no {TRIALS_FILE} and no {PARTS_DIR} in {directory}")
-    tables = [_read_file(f, columns) for f in files]
+    strings = [c for c in columns if SCHEMA.get(c) == "string"]
+    tables = [_read_file(f, columns, dictionary=strings) for f in files]
     return pa.concat_tables(tables, promote_options="permissive") if len(tables) > 1 else tables[0]
 
 

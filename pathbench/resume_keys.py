@@ -35,7 +35,7 @@ class _Group:
     def __init__(self, scenario: np.ndarray, trial: np.ndarray, seed: np.ndarray):
         cols = [np.ascontiguousarray(c, dtype=np.int64) for c in (scenario, trial, seed)]
         h = _hash(*cols)
-        order = np.argsort(h, kind="stable")
+        order = np.argsort(h)  # equal hashes are resolved below, whatever their order
         if np.any(h[order][1:] == h[order][:-1]):  # equal hashes: keys equal to each other
             order = np.lexsort((*cols[::-1], h))  # must be neighbours to be found once
         h, cols = h[order], [c[order] for c in cols]

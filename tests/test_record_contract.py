@@ -81,6 +81,13 @@ def test_explicit_defaults_are_the_same_configuration_and_resume_runs_nothing(tm
     assert "0 trials run, 2 already recorded" in again.stdout
     assert len(read_trials(tmp_path / "c")) == 2
     assert len(read_manifest(tmp_path / "c")["runs"]) == 1  # a run that ran nothing adds none
+    # ... and prints the summary it wrote, reading no trials; a new trial makes it anew
+    assert "(no trial recorded since it was written)" in again.stdout
+    assert (tmp_path / "c" / "summary.md").read_text().strip() in again.stdout
+    more = pathbench_cli("planner=sync_bidir_astar", "env=env1", "runner.trials=3",
+                         f"hydra.run.dir={tmp_path}/c", cwd=tmp_path)
+    assert more.returncode == 0, more.stderr
+    assert "(3 trials)" in more.stdout and "since it was written" not in more.stdout
 
 
 def test_the_manifest_holds_provenance_maps_and_queries(sweep: Path):

@@ -8,13 +8,28 @@ from pathlib import Path
 from pathbench.analysis.render import to_csv, to_markdown
 from pathbench.analysis.summary import short, summary
 from pathbench.analysis.sweep import Sweep, load
+from pathbench.results import PARTS_DIR, TRIALS_FILE
+
+
+def written_after_trials(written: Path, folder: Path) -> bool:
+    """``written`` (a summary or a report) is newer than every trials file under ``folder``:
+    no trial was recorded since, so it still holds."""
+    if not written.exists():
+        return False
+    files = [*folder.rglob(TRIALS_FILE), *folder.rglob(f"{PARTS_DIR}/part-*.parquet")]
+    return bool(files) and max(f.stat().st_mtime for f in files) < written.stat().st_mtime
 
 
 def print_summary(directory: str | Path, sweep: Sweep | None = None) -> Path | None:
     """Summarise the trials under ``directory`` (``sweep``, when already loaded from it):
     print the table, write summary.md (the short view) and summary.csv (every column); None
-    when no trial was recorded."""
+    when no trial was recorded. A summary.md newer than every trials file is printed as it
+    is (a resume that ran nothing reads no trials)."""
     folder = Path(directory)
+    if sweep is None and written_after_trials(folder / "summary.md", folder):
+        print(f"\nSummary of {folder} (no trial recorded since it was written):\n"
+              f"{(folder / 'summary.md').read_text()}")
+        return folder / "summary.md"
     if sweep is None:
         try:
             sweep = load(folder, with_maps=False, with_lists=False)
