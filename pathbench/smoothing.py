@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import BSpline
 
 from pathbench.grid import Grid
 from pathbench.kernels.line_of_sight import first_bad_segment
@@ -42,6 +41,8 @@ def _distinct(path: np.ndarray) -> np.ndarray:
 def bspline_curve(control: np.ndarray, samples_per_span: int = 6) -> np.ndarray:
     """Sample the clamped uniform B-spline (cubic, or lower for fewer than 4 points) of
     ``control``; the first and last samples are the first and last control points."""
+    from scipy.interpolate import BSpline  # here: scipy.interpolate costs every start ~0.4 s
+
     c = np.asarray(control, dtype=float)
     degree = min(DEGREE, len(c) - 1)
     if degree < 2:

@@ -35,7 +35,7 @@ def test_the_coverage_check_rejects_a_90_and_a_99_percent_interval():
     for z in (sps.norm.ppf(0.95), sps.norm.ppf(0.995)):  # 90% and 99% intervals
         with pytest.raises(AssertionError):
             assert_covers(list(zip(m - z * se, m + z * se, strict=True)), 1.0, 0.015)
-    assert_covers(list(zip(m - stats.Z * se, m + stats.Z * se, strict=True)), 1.0, 0.015)
+    assert_covers(list(zip(m - stats.z95() * se, m + stats.z95() * se, strict=True)), 1.0, 0.015)
 
 
 def test_bootstrap_regime_covers_a_known_mean():

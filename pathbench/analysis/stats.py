@@ -13,12 +13,12 @@ normal-theory interval estimate +- 1.96 SE (the delta method for a relative chan
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special, stats
 
 DECIMALS = 9           # values equal to this many decimals are ties
 N_RESAMPLES = 9999     # bootstrap resamples
@@ -26,7 +26,14 @@ BOOTSTRAP_SEED = 0
 BATCH_VALUES = 2_000_000  # at most this many resampled values in memory at once
 ALPHA_TAIL = 0.025     # each tail of a 95% interval
 NORMAL_ABOVE = 5000    # every sample larger: the normal-theory interval (module docstring)
-Z = float(special.ndtri(1.0 - ALPHA_TAIL))  # 1.95996...
+
+
+@functools.cache
+def z95() -> float:
+    """The normal quantile of a 95% interval, 1.95996... (scipy, imported when first used)."""
+    from scipy import special
+
+    return float(special.ndtri(1.0 - ALPHA_TAIL))
 
 
 def clean(values: object) -> np.ndarray:
@@ -55,6 +62,8 @@ def wilcoxon_paired(x: object, y: object) -> TestResult:
         return TestResult("none", math.nan, math.nan, 0)
     if not np.any(d):
         return TestResult("identical", math.nan, 1.0, int(d.size))
+    from scipy import stats  # scipy.stats costs every pathbench start ~0.5 s: imported when used
+
     res = stats.wilcoxon(d, zero_method="wilcox", alternative="two-sided")
     return TestResult("wilcoxon", float(res.statistic), float(res.pvalue), int(d.size))
 
@@ -66,6 +75,8 @@ def mann_whitney(x: object, y: object) -> TestResult:
         return TestResult("none", math.nan, math.nan, int(a.size + b.size))
     if np.all(np.concatenate([a, b]) == a[0]):
         return TestResult("identical", math.nan, 1.0, int(a.size + b.size))
+    from scipy import stats
+
     res = stats.mannwhitneyu(a, b, alternative="two-sided")
     return TestResult("mann-whitney", float(res.statistic), float(res.pvalue), int(a.size + b.size))
 
@@ -89,6 +100,8 @@ def a12(x: object, y: object) -> float:
     a, b = clean(x), clean(y)
     if a.size == 0 or b.size == 0:
         return math.nan
+    from scipy import stats
+
     rank_sum = float(np.sum(stats.rankdata(np.concatenate([a, b]))[: a.size]))
     return (rank_sum - a.size * (a.size + 1) / 2.0) / (a.size * b.size)
 
@@ -146,6 +159,8 @@ def _bca_levels(theta: float, theta_b: np.ndarray, theta_jack: list[np.ndarray]
                 ) -> tuple[float, float]:
     """BCa's quantile levels of the bootstrap distribution for a 95% interval (Efron and
     Tibshirani 1993, eqs 14.9-14.15; the acceleration summed over the samples, as scipy)."""
+    from scipy import special
+
     below = np.count_nonzero(theta_b < theta) + np.count_nonzero(theta_b <= theta)
     z0 = special.ndtri(below / (2 * theta_b.size))
     num = den = 0.0
@@ -175,7 +190,7 @@ def _bootstrap(data: tuple[np.ndarray, ...], of_means: Callable[..., np.ndarray]
 
 
 def _normal(theta: float, se: float) -> tuple[float, float]:
-    return theta - Z * se, theta + Z * se
+    return theta - z95() * se, theta + z95() * se
 
 
 def _large(*samples: np.ndarray) -> bool:
