@@ -1,17 +1,20 @@
 """The supervised pool of trial worker processes: the default way a job runs its trials.
 
-The parent owns every worker. It hands a worker a chunk of trials over a pipe, reads from a
+The parent owns every worker. It hands a worker chunks of trials over a pipe, reads from a
 small page of memory shared with it which trial it runs, in which phase (warm-up or
 planning) and since when, and kills a worker whose trial runs past ``timeout_s`` plus
 ``GRACE_S`` (or whose warm-up runs past the warm-up limit), or whose resident memory, read
 every ``MEMORY_EVERY_S`` while it runs a trial, is above ``runner.memory_limit_mb`` (that
 trial's row: status ``memory``, with the memory read). A worker that exits is pinned to
-the trial it was running, which is recorded as ``crashed``; the unfinished rest of its
-chunk goes back in the queue and a fresh worker takes its place. Records come back
-batched: at the end of a chunk, or every ``SEND_EVERY_S`` while a chunk runs. A chunk is
-sized to about ``CHUNK_S`` of work once trials have been timed, so cheap trials cost few
-round trips; a planner class travels to each worker once (cloudpickle), not with every
-chunk.
+the trial it was running, which is recorded as ``crashed``; the unfinished rest of what
+it was given goes back in the queue and a fresh worker takes its place. Records come back
+batched, in the order the worker ran them: at the end of a chunk, every ``SEND_EVERY_S``,
+or when a batch holds ``BATCH_MAX`` records. A chunk is sized to about ``CHUNK_S`` of work
+once trials have been timed, and a worker holds up to ``IN_FLIGHT`` chunks (the next one
+waits in its pipe), so cheap trials cost few round trips and a worker never waits for the
+parent between chunks; the pipes are widened to ``PIPE_BYTES`` so that neither side blocks
+on a chunk or a batch of cheap trials half-written. A planner class travels to each worker
+once (cloudpickle), not with every chunk.
 
 Workers are plain interpreters started with ``subprocess`` (not ``multiprocessing``, which
 cannot start children from inside the loky worker that runs a job of a Hydra multirun).
@@ -21,8 +24,10 @@ warm workers.
 
 from __future__ import annotations
 
+import array
 import atexit
 import dataclasses
+import fcntl
 import mmap
 import operator
 import os
@@ -32,6 +37,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import termios
 import time
 from collections import deque
 from collections.abc import Callable
@@ -45,9 +51,13 @@ from pathbench.trial import TrialSpec, base_record
 
 GRACE_S = 1.0  # past timeout_s, the time the in-worker limit gets to report before the kill
 SEND_EVERY_S = 0.2  # a worker sends the records it holds at least this often
+BATCH_MAX = 1024  # ... and as soon as it holds this many (about 340 KB of cheap records)
 CHUNK_S = 0.5  # once trials are timed, a chunk holds about this many seconds of them
 FIRST_CHUNK = 64  # at most this many trials before any was timed
-MAX_CHUNK = 4096
+MAX_CHUNK = 4096  # about 280 KB of specs
+IN_FLIGHT = 2  # chunks a worker holds: it runs one while the next waits in its pipe
+PIPE_BYTES = 1 << 20  # each pipe's buffer: two full chunks, or two full batches of cheap records
+_PIPE_SLACK = 3 * 4096  # a message's header and the pages the pipe's partly read ones leave unused
 MEMORY_EVERY_S = 0.05  # with a memory limit: how often a busy worker's resident memory is read
 _POLL_S = 0.25
 
@@ -88,10 +98,11 @@ _CLASS = _FIELDS.index("planner_cls")
 _fields_of = operator.attrgetter(*_FIELDS)
 
 
-def _pack(chunk: list[TrialSpec], sent: dict[type, int]) -> bytes:
+def _pack(chunk: list[TrialSpec], first: int, sent: dict[type, int]) -> bytes:
     """A chunk as rows of field values (cheap to pickle), each planner class replaced by its
     number in the worker's class table; classes the worker does not hold yet travel beside
-    the rows (cloudpickle, so a class defined in a script or test still arrives)."""
+    the rows (cloudpickle, so a class defined in a script or test still arrives). ``first``
+    is the worker's index of the chunk's first trial (the shared page names trials by it)."""
     new: dict[int, bytes] = {}
     rows = []
     for spec in chunk:
@@ -102,26 +113,46 @@ def _pack(chunk: list[TrialSpec], sent: dict[type, int]) -> bytes:
             new[sent[cls]] = cloudpickle.dumps(cls, protocol=pickle.HIGHEST_PROTOCOL)
         row[_CLASS] = sent[cls]
         rows.append(row)
-    return pickle.dumps((new, rows), protocol=pickle.HIGHEST_PROTOCOL)
+    return pickle.dumps((first, new, rows), protocol=pickle.HIGHEST_PROTOCOL)
 
 
-def _unpack(data: bytes, classes: dict[int, type]) -> list[TrialSpec]:
+def _unpack(data: bytes, classes: dict[int, type]) -> tuple[int, list[TrialSpec]]:
     """The worker's side of ``_pack``; ``classes`` is its class table, extended here."""
-    new, rows = pickle.loads(data)
+    first, new, rows = pickle.loads(data)
     classes.update((k, cloudpickle.loads(v)) for k, v in new.items())
     chunk = []
     for row in rows:
         row[_CLASS] = classes[row[_CLASS]]
         chunk.append(TrialSpec(*row))
-    return chunk
+    return first, chunk
+
+
+def _widen(fd: int) -> int:
+    """Give a pipe a ``PIPE_BYTES`` buffer where the system allows it (Linux; else, or past
+    the user's pipe quota, it keeps its default and a large message is written in turns);
+    returns the buffer's size in bytes (0 where it cannot be read: nothing is pipelined)."""
+    try:
+        return fcntl.fcntl(fd, fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+    except (AttributeError, OSError):  # not Linux, or past the quota
+        pass
+    try:
+        return fcntl.fcntl(fd, fcntl.F_GETPIPE_SZ)
+    except (AttributeError, OSError):
+        return 0
 
 
 class _Worker:
-    """The parent's handle on one worker process and the chunk it was given."""
+    """The parent's handle on one worker process and the trials it was given.
+
+    ``pending`` holds the trials sent and not yet reported, in the order the worker runs
+    them; records come back in that order, so the reported ones are always a prefix, and
+    the worker's index of ``pending[0]`` is ``first``."""
 
     def __init__(self) -> None:
         task_r, task_w = os.pipe()
         result_r, result_w = os.pipe()
+        self.capacity = _widen(task_w)
+        _widen(result_w)
         page = tempfile.TemporaryFile()
         page.truncate(mmap.PAGESIZE)
         boot = (f"import sys; sys.path[:] = {sys.path!r}; import pathbench.pool as p; "
@@ -134,18 +165,55 @@ class _Worker:
         self.results = Connection(result_r, writable=False)
         self.state = _State(page.fileno())
         page.close()
-        self.chunk: list[TrialSpec] = []
-        self.unreported: set[int] = set()
-        self.assigned_at = 0.0
+        self.pending: list[TrialSpec] = []
+        self.first = 0
+        self.chunks: deque[int] = deque()  # the sizes of the chunks it holds, oldest first
+        # it gets no next chunk before this one is done: it runs a suspect (a trial run
+        # alone), or the next chunk did not fit its pipe
+        self.full = False
+        self.since = 0.0  # when it started on its oldest chunk
         self.classes: dict[type, int] = {}  # planner classes this worker holds -> their ids
 
     def alive(self) -> bool:
         return self.proc.poll() is None
 
-    def assign(self, chunk: list[TrialSpec]) -> None:
-        self.chunk, self.unreported = chunk, set(range(len(chunk)))
-        self.assigned_at = time.monotonic()
-        self.tasks.send_bytes(_pack(chunk, self.classes))
+    def holds(self, index: int) -> bool:
+        """Whether the worker's trial ``index`` is unreported."""
+        return 0 <= index - self.first < len(self.pending)
+
+    def spec(self, index: int) -> TrialSpec:
+        return self.pending[index - self.first]
+
+    def assign(self, chunk: list[TrialSpec], alone: bool) -> bool:
+        """Send ``chunk``; it counts as held from then on, so a send that fails requeues it.
+
+        A next chunk (one is held already) is sent only if it fits the room left in the
+        pipe, so the write never waits for a worker busy with a trial (that wait could last
+        as long as the trial, limits unchecked); False when it did not fit."""
+        classes = dict(self.classes)
+        data = _pack(chunk, self.first + len(self.pending), classes)
+        if self.chunks and len(data) + _PIPE_SLACK > self.room():
+            self.full = True
+            return False
+        if not self.chunks:
+            self.since = time.monotonic()
+        self.classes = classes
+        self.pending.extend(chunk)
+        self.chunks.append(len(chunk))
+        self.full = alone
+        self.tasks.send_bytes(data)
+        return True
+
+    def room(self) -> int:
+        """Bytes the task pipe takes now without blocking (its buffer less what is unread)."""
+        unread = array.array("i", [0])
+        fcntl.ioctl(self.tasks.fileno(), termios.FIONREAD, unread, True)
+        return self.capacity - unread[0]
+
+    def reported(self, n: int) -> None:
+        """The next ``n`` trials have their records."""
+        del self.pending[:n]
+        self.first += n
 
     def end(self) -> int:
         """Kill the process (if still running), reap it; returns its exit code."""
@@ -204,8 +272,10 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
 
     def take(n: int) -> list[TrialSpec]:
         """Up to ``n`` trials to run; trials of a broken planner config get its record now."""
-        chunk, failed = [], []
         source = alone if alone else queue
+        if not broken:  # the usual case: no trial to look at
+            return [source.popleft() for _ in range(min(n, len(source)))]
+        chunk, failed = [], []
         while source and len(chunk) < n:
             spec = source.popleft()
             if config(spec) in broken:
@@ -230,7 +300,7 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         given. Unless ``known`` (the worker said why it left), a death with no trial to
         blame makes every unfinished trial a suspect, to be run alone."""
         workers.remove(w)
-        rest = [w.chunk[i] for i in sorted(w.unreported) if i != blame]
+        rest = [spec for i, spec in enumerate(w.pending, w.first) if i != blame]
         suspects = blame is None and not known and len(rest) > 1
         (alone if suspects else queue).extendleft(reversed(rest))
         deliver(records)
@@ -239,12 +309,12 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         code = w.end()
         seen = w.state.read() or (IDLE, 0, 0.0)
         phase, index, _ = seen
-        if phase == IDLE and len(w.unreported) == 1:  # died alone with one trial: that one
-            phase, index = PLAN, next(iter(w.unreported))
-        if phase == IDLE or index not in w.unreported:
+        if phase == IDLE and len(w.pending) == 1:  # died alone with one trial: that one
+            phase, index = PLAN, w.first
+        if phase == IDLE or not w.holds(index):
             retire(w, [], None)
             return
-        spec = w.chunk[index]
+        spec = w.spec(index)
         error = f"the worker process {_died(code)} during {_DOING[phase]}"
         if phase == WARMUP:
             broken[config(spec)] = ("crashed", f"{error} of an earlier trial of this planner "
@@ -254,28 +324,36 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
     def on_message(w: _Worker) -> bool:
         """Take one message; False when the worker is gone (exited or retiring)."""
         try:
-            batch, note = pickle.loads(w.results.recv_bytes())
+            records, note = pickle.loads(w.results.recv_bytes())
         except (EOFError, OSError):
             on_exit(w)
             return False
-        w.unreported.difference_update(i for i, _ in batch)
-        deliver([rec for _, rec in batch])
+        w.reported(len(records))
+        deliver(records)
         if note == DONE:
-            pace[:] = [(time.monotonic() - w.assigned_at) / len(w.chunk)]
-            w.chunk, w.unreported = [], set()
+            now = time.monotonic()
+            pace[:] = [(now - w.since) / w.chunks.popleft()]
+            w.since, w.full = now, False  # it goes on with the next chunk it holds, if any
         elif note == RETIRE:  # it timed out in Python and leaves (no half-compiled state kept)
             w.end()
             retire(w, [], None, known=True)
             return False
         return True
 
+    def running(w: _Worker) -> tuple[float, int, float] | None:
+        """(phase, index, start) of the trial ``w`` runs or warms up for; None between trials."""
+        seen = w.state.read()
+        if seen is None or seen[0] == IDLE or not w.holds(seen[1]):
+            return None
+        return seen
+
     def check_limits(w: _Worker, now: float) -> float:
         """Kill ``w`` if its trial or warm-up is past its limit; else seconds until it is."""
-        seen = w.state.read()
-        if seen is None or seen[0] == IDLE or seen[1] not in w.unreported:
+        seen = running(w)
+        if seen is None:
             return _POLL_S
         phase, index, start = seen
-        spec = w.chunk[index]
+        spec = w.spec(index)
         if phase == WARMUP:
             limit = warmup_timeout_s
             what = f"exceeded runner.warmup_timeout_s = {limit:g} s" if limit else ""
@@ -296,14 +374,14 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
 
     def check_memory(w: _Worker, limit: float) -> None:
         """End ``w`` if it holds more than ``limit`` MiB while it runs a trial."""
-        seen = w.state.read()
-        if seen is None or seen[0] == IDLE or seen[1] not in w.unreported:
+        seen = running(w)
+        if seen is None:
             return
         rss = resident_mb(w.proc.pid)
         if not rss > limit:  # NaN: it just exited (on_exit records it) or no /proc
             return
         phase, index, _ = seen
-        spec = w.chunk[index]
+        spec = w.spec(index)
         what = (f"{_DOING[phase]}: the worker's resident memory reached {rss:.0f} MiB, above "
                 f"runner.memory_limit_mb = {limit:g}")
         w.end()
@@ -314,38 +392,49 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         record["peak_rss_mb"] = rss
         retire(w, [record], index)
 
+    def wants(w: _Worker | None) -> bool:
+        """Whether ``w`` (None: a worker yet to start) takes a chunk now: when it holds none,
+        or one of ordinary trials while no suspect waits (a suspect runs alone)."""
+        return w is None or not w.chunks or (len(w.chunks) < IN_FLIGHT and not w.full
+                                             and not alone)
+
     next_memory_check = 0.0
     try:
-        while queue or alone or any(w.chunk for w in workers):
-            for w in [w for w in workers if not w.chunk] + [None] * (n_workers - len(workers)):
-                chunk = take(1 if alone else _chunk_size(len(queue), n_workers,
-                                                         pace[0] if pace else None))
+        while queue or alone or any(w.chunks for w in workers):
+            idle_first = sorted(workers, key=lambda w: len(w.chunks))
+            for w in idle_first + [None] * (n_workers - len(workers)):
+                if not wants(w):
+                    continue
+                single = bool(alone)
+                chunk = take(1 if single else _chunk_size(len(queue), n_workers,
+                                                          pace[0] if pace else None))
                 if not chunk:
                     break
                 if w is None:
                     w = _Worker()
                     workers.append(w)
                 try:
-                    w.assign(chunk)
+                    if not w.assign(chunk, single):  # no room in its pipe yet: later
+                        queue.extendleft(reversed(chunk))
                 except OSError:
                     on_exit(w)
-            busy = [w for w in workers if w.chunk]
+            busy = [w for w in workers if w.chunks]
             now = time.monotonic()
             pause = min([_POLL_S, *(check_limits(w, now) for w in list(busy))])
             if memory_limit_mb is not None:
                 if now >= next_memory_check:
-                    for w in [w for w in workers if w.chunk]:
+                    for w in [w for w in workers if w.chunks]:
                         check_memory(w, memory_limit_mb)
                     next_memory_check = now + MEMORY_EVERY_S
                 pause = min(pause, MEMORY_EVERY_S)
-            busy = [w for w in workers if w.chunk]
+            busy = [w for w in workers if w.chunks]
             for conn in wait([w.results for w in busy], timeout=max(0.0, pause)):
                 w = next(w for w in busy if w.results is conn)
-                while on_message(w) and w.chunk and w.results.poll():
+                while on_message(w) and w.chunks and w.results.poll():
                     pass
     finally:
         for w in workers:
-            if w.chunk:  # interrupted mid-chunk: its trials are abandoned
+            if w.chunks:  # interrupted mid-chunk: its trials are abandoned
                 w.end()
             else:
                 _idle.append(w)
@@ -380,20 +469,22 @@ def worker_main(task_fd: int, result_fd: int, page_fd: int, parent: int) -> None
     classes: dict[int, type] = {}
     while True:
         try:
-            chunk = _unpack(tasks.recv_bytes(), classes)
+            first, chunk = _unpack(tasks.recv_bytes(), classes)
         except EOFError:
             return
-        batch: list[tuple[int, dict[str, Any]]] = []
+        batch: list[dict[str, Any]] = []
         last = time.monotonic()
-        for i, spec in enumerate(chunk):
+        end = first + len(chunk)
+        for i, spec in enumerate(chunk, first):
             record = run_trial(spec, mark=lambda phase, i=i: state.set(_PHASES[phase], i),
                                catch_interrupts=True)
             state.set(IDLE, i)
-            batch.append((i, record))
+            batch.append(record)
             if record["status"] == "timeout":
                 send(batch, RETIRE)
                 return
-            if i + 1 < len(chunk) and time.monotonic() - last >= SEND_EVERY_S:
+            if i + 1 < end and (len(batch) >= BATCH_MAX
+                                or time.monotonic() - last >= SEND_EVERY_S):
                 send(batch, MORE)
                 batch, last = [], time.monotonic()
         send(batch, DONE)

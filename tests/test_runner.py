@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import os
 import signal
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -71,15 +73,53 @@ class CrashesOnce(pb.Planner):
 _DOOMED_SEED = trial_seed(0, "crashes_once", "tiny", 1, 0)
 
 
-def _is_doomed(rng: np.random.Generator) -> bool:
-    return rng.bit_generator.seed_seq.entropy == _DOOMED_SEED
+def _is_doomed(rng: np.random.Generator, seed: int = _DOOMED_SEED) -> bool:
+    return rng.bit_generator.seed_seq.entropy == seed
+
+
+# Far into a run of cheap trials, where every worker holds a chunk and its next one waits in
+# its pipe: the one trial (scenario 1, trial 150 of 300) of each planner below that fails.
+_MIDWAY = {name: trial_seed(0, name, "tiny", 1, 150)
+           for name in ("crashes_midway", "hangs_deaf_midway")}
+
+
+def _first_time_marker(parent: int) -> Path:
+    """A file the workers of the test process ``parent`` share."""
+    return Path(tempfile.gettempdir()) / f"pathbench-test-crashed-{parent}"
+
+
+class CrashesMidway(pb.Planner):
+    """Test planner whose worker dies on one trial in the middle of a long run, the first
+    time any worker runs it (run again, it plans: only a death pinned to it the first time
+    gives it a ``crashed`` row)."""
+
+    def warmup(self):
+        pb.make("astar").warmup()  # the JIT, outside the time limit
+
+    def _plan(self, grid, start, goal, rng):
+        marker = _first_time_marker(os.getppid())
+        if _is_doomed(rng, _MIDWAY["crashes_midway"]) and not marker.exists():
+            marker.touch()
+            os._exit(3)
+        return pb.make("astar").plan(grid, start, goal)
+
+
+class HangsDeafMidway(CrashesMidway):
+    """Test planner stuck, deaf to signals, on one trial in the middle of a long run."""
+
+    def _plan(self, grid, start, goal, rng):
+        if _is_doomed(rng, _MIDWAY["hangs_deaf_midway"]):
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
+            time.sleep(60)
+        return pb.make("astar").plan(grid, start, goal)
 
 
 @pytest.fixture(autouse=True, scope="module")
 def test_planners():
     names = {"random_detour": RandomDetour, "raises": Raises, "hangs": Hangs,
              "hangs_deaf": HangsDeaf, "crashes_once": CrashesOnce, "slow_warmup": SlowWarmup,
-             "warmup_hangs": WarmupHangs}
+             "warmup_hangs": WarmupHangs, "crashes_midway": CrashesMidway,
+             "hangs_deaf_midway": HangsDeafMidway}
     for name, cls in names.items():
         pb.register(name)(cls)
     yield
@@ -164,6 +204,31 @@ def test_a_crashed_worker_is_recorded_and_the_rest_goes_on():
     assert records[(1, 0)]["status"] == "crashed"
     assert "worker process exited with code 3 during" in records[(1, 0)]["error"]
     assert all(r["status"] == "ok" for k, r in records.items() if k != (1, 0))
+
+
+@pytest.mark.parametrize("cls, status, error", [
+    (CrashesMidway, "crashed", "worker process exited with code 3 during"),
+    (HangsDeafMidway, "timeout", "exceeded runner.timeout_s = 1 s; its worker was ended")])
+def test_a_fault_deep_in_a_run_of_cheap_trials_is_its_own_row(cls, status, error, monkeypatch):
+    """Chunks of 8: each worker holds two at once, the next one in its pipe. The fault is
+    pinned to its trial, the rest of both chunks runs again elsewhere, nothing is lost or
+    run twice."""
+    from pathbench import pool
+
+    monkeypatch.setattr(pool, "_chunk_size", lambda queued, n_workers, trial_s: 8)
+    marker = _first_time_marker(os.getpid())
+    marker.unlink(missing_ok=True)
+    specs = expand_trials(cls, {}, TINY_ENV, trials=300, timeout_s=1.0)
+    t0 = time.monotonic()
+    try:
+        records = run_trials(specs, n_jobs=2)
+    finally:
+        marker.unlink(missing_ok=True)
+    assert time.monotonic() - t0 < 50
+    by_key = _by_key(records)
+    assert len(records) == len(by_key) == 600
+    assert by_key[(1, 150)]["status"] == status and error in by_key[(1, 150)]["error"]
+    assert all(r["status"] == "ok" for k, r in by_key.items() if k != (1, 150))
 
 
 def test_records_stream_out_as_trials_finish():
