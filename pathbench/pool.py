@@ -14,7 +14,11 @@ once trials have been timed, and a worker holds up to ``IN_FLIGHT`` chunks (the 
 waits in its pipe), so cheap trials cost few round trips and a worker never waits for the
 parent between chunks; the pipes are widened to ``PIPE_BYTES`` so that neither side blocks
 on a chunk or a batch of cheap trials half-written. A planner class travels to each worker
-once (cloudpickle), not with every chunk.
+once (cloudpickle), not with every chunk. While the pool runs, what the parent held before
+(interpreter, numba, the caller's specs and records) is frozen out of the cyclic garbage
+collector (``gc.freeze``): each record brings three containers the collector tracks, and
+the full collections they set off scanned all of it, as much of the parent's CPU per
+cheap trial as the rest of its receive path.
 
 Workers are plain interpreters started with ``subprocess`` (not ``multiprocessing``, which
 cannot start children from inside the loky worker that runs a job of a Hydra multirun).
@@ -28,6 +32,7 @@ import array
 import atexit
 import dataclasses
 import fcntl
+import gc
 import mmap
 import operator
 import os
@@ -398,6 +403,10 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
         return w is None or not w.chunks or (len(w.chunks) < IN_FLIGHT and not w.full
                                              and not alone)
 
+    # objects someone else froze stay so: then nothing is frozen (or thawed) here
+    freeze = gc.get_freeze_count() == 0
+    if freeze:
+        gc.freeze()
     next_memory_check = 0.0
     try:
         while queue or alone or any(w.chunks for w in workers):
@@ -438,6 +447,8 @@ def run_supervised(specs: list[TrialSpec], n_workers: int,
                 w.end()
             else:
                 _idle.append(w)
+        if freeze:
+            gc.unfreeze()
 
 
 def _die_with(parent: int) -> None:

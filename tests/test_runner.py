@@ -231,6 +231,22 @@ def test_a_fault_deep_in_a_run_of_cheap_trials_is_its_own_row(cls, status, error
     assert all(r["status"] == "ok" for k, r in by_key.items() if k != (1, 150))
 
 
+def test_the_pool_freezes_the_parents_objects_while_it_runs_and_thaws_only_those():
+    import gc
+
+    specs = expand_trials(RandomDetour, {}, TINY_ENV, trials=2)
+    assert gc.get_freeze_count() == 0
+    during = []
+    run_trials(specs, n_jobs=1, on_records=lambda records: during.append(gc.get_freeze_count()))
+    assert during and min(during) > 0 and gc.get_freeze_count() == 0
+    gc.freeze()  # someone else's frozen objects: left frozen (as many as are still alive)
+    try:
+        run_trials(specs, n_jobs=1)
+        assert gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
+
+
 def test_records_stream_out_as_trials_finish():
     batches = []
     run_trials(expand_trials(RandomDetour, {}, TINY_ENV, trials=2), backend="sequential",
