@@ -66,8 +66,9 @@ _PIPE_SLACK = 3 * 4096  # a message's header and the pages the pipe's partly rea
 MEMORY_EVERY_S = 0.05  # with a memory limit: how often a busy worker's resident memory is read
 _POLL_S = 0.25
 
-# The shared page: (sequence, phase, index in chunk, monotonic start); a seqlock, the
-# worker makes the sequence odd while it writes.
+# The shared page: (sequence, phase, trial index, monotonic start); a seqlock, the worker
+# makes the sequence odd while it writes. A trial's index counts the trials sent to that
+# worker before it (``_pack``'s ``first``), so it names the trial across the chunks it holds.
 _STATE = struct.Struct("=dddd")
 IDLE, WARMUP, FIRST_PLAN, PLAN = 0.0, 1.0, 2.0, 3.0
 _PHASES = {"warmup": WARMUP, "first_plan": FIRST_PLAN, "plan": PLAN}
