@@ -38,6 +38,8 @@ import tempfile
 import time
 from pathlib import Path
 
+_START = time.perf_counter()  # the child's imports are timed from here
+
 
 def _results(path: str | None):
     if path is None:
@@ -108,13 +110,16 @@ def done_check(jobs: int, rows: int, before: str | None) -> float:
 
 
 def _child_real(argv: list[str], report: str, summary: bool) -> None:
-    """In the child: run the pathbench command ``argv``, timing run_job and the store."""
+    """In the child: run the pathbench command ``argv``, timing run_job and the store, and
+    the pre-pass of a complete multirun (pathbench/complete_sweep.py): its job configs, the
+    jobs' settings checks, their done-checks, the end of the multirun."""
     import atexit
 
-    from pathbench import app, cli, results
+    from pathbench import app, cli, complete_sweep, results
     from pathbench.analysis import end_of_run
+    from pathbench.settings import compose
 
-    out: dict = {"flush_s": 0.0}
+    out: dict = {"flush_s": 0.0, "imports_s": time.perf_counter() - _START}
 
     def timed(name: str, fn):
         def wrapper(*args, **kwargs):
@@ -131,6 +136,11 @@ def _child_real(argv: list[str], report: str, summary: bool) -> None:
     if not summary:  # the single-run summary loads the whole job (pathbench.analysis)
         end_of_run.print_summary = lambda *a, **k: None
     app.run_job = timed("run_job_s", app.run_job)
+    app.nothing_left = timed("done_checks_s", app.nothing_left)
+    compose.check_config = timed("settings_checks_s", compose.check_config)
+    compose.SweepConfigs.compose = timed("job_configs_s", compose.SweepConfigs.compose)
+    complete_sweep.complete_sweep = timed("pre_pass_s", complete_sweep.complete_sweep)
+    complete_sweep.CompleteSweep.finish = timed("end_s", complete_sweep.CompleteSweep.finish)
     results.TrialStore.flush = timed("flush_s", results.TrialStore.flush)
     results.TrialStore.compact = timed("flush_s", results.TrialStore.compact)
 
@@ -152,19 +162,22 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def _snapshot(folder: Path) -> dict[str, int]:
+def _snapshot(folder: Path, hydra: bool = False) -> dict[str, int]:
+    """mtimes of the folder's files: pathbench's, or (``hydra``) Hydra's .hydra/ and logs."""
     return {str(f.relative_to(folder)): f.stat().st_mtime_ns for f in folder.rglob("*")
-            if f.is_file() and ".hydra" not in f.parts and f.suffix != ".log"}
+            if f.is_file() and hydra == (".hydra" in f.parts or f.suffix == ".log")}
 
 
 def _run_child(argv: list[str], summary: bool = True) -> tuple[dict, float]:
     with tempfile.NamedTemporaryFile(suffix=".json") as report:
         start = time.perf_counter()
         flags = [] if summary else ["--no-summary"]
-        subprocess.run([sys.executable, __file__, "--child-real", report.name, *flags, "--",
-                        *argv], check=True, capture_output=True, text=True)
+        res = subprocess.run([sys.executable, __file__, "--child-real", report.name, *flags,
+                              "--", *argv], check=True, capture_output=True, text=True)
         wall = time.perf_counter() - start
-        return json.loads(Path(report.name).read_text()), wall
+        out = json.loads(Path(report.name).read_text())
+        out["launched"] = "nothing was launched" not in res.stdout
+        return out, wall
 
 
 def real(n: int, keep: Path | None, summary: bool) -> None:
@@ -228,14 +241,23 @@ def sweep(jobs: int, trials: int, keep: Path | None) -> None:
             _done_check_before(root, folder)
             before_checks.append(time.perf_counter() - t)
         before = _snapshot(root)
+        hydra_before = _snapshot(root, hydra=True)
         again, again_wall = _run_child(argv)
         changed = sorted(k for k, v in _snapshot(root).items() if before.get(k) != v)
+        hydra_changed = sum(hydra_before.get(k) != v
+                            for k, v in _snapshot(root, hydra=True).items())
+        parts = ", ".join(f"{name} {again.get(key, 0.0):.2f} s" for name, key in (
+            ("imports", "imports_s"), ("pre-pass", "pre_pass_s"),
+            ("job configs", "job_configs_s"), ("settings checks", "settings_checks_s"),
+            ("done-checks", "done_checks_s"), ("end", "end_s")))
         print(f"sweep {jobs} jobs x {trials} trials: fresh {fresh_wall:7.1f} s; done-checks "
               f"{sum(checks):6.2f} s in all ({100 * sum(checks) / fresh_wall:4.1f} %, median "
               f"{1e3 * statistics.median(checks):5.1f} ms per job; before: "
               f"{sum(before_checks):6.2f} s); no-op resume "
-              f"{again_wall:6.1f} s ({100 * again_wall / fresh_wall:4.1f} %), changed: "
-              f"{', '.join(changed) or 'nothing'}", flush=True)
+              f"{again_wall:6.1f} s ({100 * again_wall / fresh_wall:4.1f} %; "
+              f"{'launched' if again['launched'] else 'nothing launched'}; {parts}), changed: "
+              f"{', '.join(changed) or 'nothing'}; Hydra's files changed: {hydra_changed}",
+              flush=True)
 
 
 def main() -> None:

@@ -3,6 +3,8 @@
 Writes the job folder's trials (appended as trials finish, under the folder's lock) and
 resolved_config.yaml; trials that any job of the sweep with the same configuration already
 recorded are skipped (resume), and a run with nothing left to do writes nothing.
+``nothing_left`` applies the same rule (``trials_left``) to a multirun's jobs before Hydra
+launches them (pathbench/complete_sweep.py).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from contextlib import contextmanager
 from itertools import islice
 from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from pathbench import cache
@@ -79,37 +82,20 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
 
     resolved_cfg = OmegaConf.to_container(cfg, resolve=True)
     check_job(resolved_cfg)
-    env_cfg = resolved_cfg["env"]
-    params = resolved_cfg["planner"].get("params") or {}
-    cls = planner_class(str(cfg.planner.name))
-    kind = str(env_cfg.get("kind", "static"))
-    if kind not in cls.env_kinds:
-        print(f"skip: planner {cls.name!r} does not apply to {kind} env {env_cfg['name']!r} "
-              f"(it runs on: {', '.join(cls.env_kinds)})")
+    skip = _does_not_apply(resolved_cfg)
+    if skip:
+        print(skip)
         return None
     run = cfg.runner
     timing = str(run.get("timing", "shared"))  # checked by pathbench.settings.runner
     n_jobs = 1 if timing == "isolated" else inner_jobs(run.n_jobs, _concurrent_jobs())
-    cache.use_directory((sweep_dir or out_dir) / ".cache")  # maps and optima, shared by jobs
-    job = JobTrials(cls, params, env_cfg, trials=int(run.trials), base_seed=int(cfg.seed),
-                    timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
-                    compute_anyangle=bool(run.anyangle_reference),
-                    smooth=str(cfg.get("smooth", "none")),
-                    label=str(cfg.planner.get("label") or cls.name),
-                    anyangle_max_cells=int(run.get("anyangle_max_cells", ANYANGLE_MAX_CELLS)),
-                    reference_jobs=n_jobs)
+    job = _job_trials(cfg, resolved_cfg, sweep_dir or out_dir, n_jobs)
     out_dir.mkdir(parents=True, exist_ok=True)
-    resolved = out_dir / "resolved_config.yaml"
-    text = OmegaConf.to_yaml(cfg, resolve=True)
-    if not resolved.exists() or resolved.read_text() != text:
-        resolved.write_text(text)
-    write_job_manifest(out_dir, env_cfg, resolved_cfg, job)
+    _write_resolved_config(cfg, out_dir)
+    write_job_manifest(out_dir, resolved_cfg["env"], resolved_cfg, job)
     label = f"{job.label}@{job.env_key}"
     with TrialStore(out_dir) as store:  # this job's lock: one run at a time extends its rows
-        todo = job.missing(store.keys())
-        if any(len(t) for t in todo):  # only then look for them in the sweep's other jobs
-            todo = job.missing(store.keys() | _recorded_elsewhere(sweep_dir, out_dir,
-                                                                  job.config_id))
+        todo = trials_left(job, store.keys(), out_dir, sweep_dir)
         left = sum(len(t) for t in todo)
         if left:
             index = add_run(out_dir, run_provenance(timing, n_jobs))
@@ -122,11 +108,85 @@ def run_job(cfg: DictConfig, out_dir: Path, sweep_dir: Path | None = None) -> Pa
                                progress=bar.update,
                                warmup_timeout_s=run.get("warmup_timeout_s", WARMUP_TIMEOUT_S),
                                memory_limit_mb=run.get("memory_limit_mb"))
-    path = store.directory / TRIALS_FILE
+    print(_job_line(job, store, left))
+    return store.directory / TRIALS_FILE if store.counts()[0] else None
+
+
+def nothing_left(cfg: DictConfig, out_dir: Path, sweep_dir: Path) -> str | None:
+    """The line run_job prints for the job ``cfg`` of a multirun when it has nothing left to
+    run in ``out_dir`` (its planner does not apply, or ``trials_left`` finds none; its
+    resolved_config.yaml is brought up to date, as run_job does); None when run_job would
+    run trials, or make or refuse the folder (no job in it yet, another configuration's, a
+    file it cannot read). ``cfg``'s settings are checked already (check_job)."""
+    resolved_cfg = OmegaConf.to_container(cfg, resolve=True)
+    skip = _does_not_apply(resolved_cfg)
+    if skip:
+        return skip
+    if not (out_dir / MANIFEST_FILE).exists():
+        return None
+    job = _job_trials(cfg, resolved_cfg, sweep_dir, 1)
+    try:
+        if read_identity(out_dir)["config_id"] != job.config_id:
+            return None
+        with TrialStore(out_dir) as store:
+            if any(len(t) for t in trials_left(job, store.keys(), out_dir, sweep_dir)):
+                return None
+    except (OSError, ValueError, KeyError):  # run_job reports it, in its job
+        return None
+    _write_resolved_config(cfg, out_dir)
+    return _job_line(job, store, 0)
+
+
+def trials_left(job: JobTrials, held: ResumeKeys, out_dir: Path,
+                sweep_dir: Path | None) -> list[np.ndarray]:
+    """Per query, the trial numbers of ``job`` to run: those its folder does not hold
+    (``held``, its store's keys) and, when some are missing, that no other job folder of the
+    sweep with the same configuration holds either (the resume rule)."""
+    todo = job.missing(held)
+    if any(len(t) for t in todo):  # only then look for them in the sweep's other jobs
+        todo = job.missing(held | _recorded_elsewhere(sweep_dir, out_dir, job.config_id))
+    return todo
+
+
+def _does_not_apply(resolved_cfg: dict) -> str | None:
+    """Why the job's planner does not run on its env (its env kind), when it does not."""
+    env_cfg = resolved_cfg["env"]
+    cls = planner_class(str(resolved_cfg["planner"]["name"]))
+    kind = str(env_cfg.get("kind", "static"))
+    if kind in cls.env_kinds:
+        return None
+    return (f"skip: planner {cls.name!r} does not apply to {kind} env {env_cfg['name']!r} "
+            f"(it runs on: {', '.join(cls.env_kinds)})")
+
+
+def _job_trials(cfg: DictConfig, resolved_cfg: dict, cache_dir: Path,
+                reference_jobs: int) -> JobTrials:
+    """The job's trials (built lazily); maps and optima cached in ``cache_dir``/.cache,
+    shared by the sweep's jobs."""
+    run = cfg.runner
+    cls = planner_class(str(cfg.planner.name))
+    cache.use_directory(cache_dir / ".cache")
+    return JobTrials(cls, resolved_cfg["planner"].get("params") or {}, resolved_cfg["env"],
+                     trials=int(run.trials), base_seed=int(cfg.seed),
+                     timeout_s=run.timeout_s, save_paths=bool(run.save_paths),
+                     compute_anyangle=bool(run.anyangle_reference),
+                     smooth=str(cfg.get("smooth", "none")),
+                     label=str(cfg.planner.get("label") or cls.name),
+                     anyangle_max_cells=int(run.get("anyangle_max_cells", ANYANGLE_MAX_CELLS)),
+                     reference_jobs=reference_jobs)
+
+
+def _write_resolved_config(cfg: DictConfig, out_dir: Path) -> None:
+    resolved = out_dir / "resolved_config.yaml"
+    text = OmegaConf.to_yaml(cfg, resolve=True)
+    if not resolved.exists() or resolved.read_text() != text:
+        resolved.write_text(text)
+
+
+def _job_line(job: JobTrials, store: TrialStore, left: int) -> str:
     rows, ok = store.counts()
-    print(f"{label}: {left} trials run, {len(job) - left} already recorded; "
-          f"{ok}/{rows} ok -> {path}")
-    return path if rows else None
+    return (f"{job.label}@{job.env_key}: {left} trials run, {len(job) - left} already "
+            f"recorded; {ok}/{rows} ok -> {store.directory / TRIALS_FILE}")
 
 
 def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, config_id: str) -> ResumeKeys:

@@ -3,10 +3,12 @@
 ``planner=all`` and ``env=all`` are expanded here, before Hydra parses the command line,
 into the comma list of every option (with ``--config-dir DIR``, DIR's options too), and a
 comma list turns on ``-m`` (multirun). Every job's settings are then checked
-(pathbench.settings) before Hydra starts; pathbench's own errors print as one line,
-``pathbench: error: ...``, and exit with status 2 (``HYDRA_FULL_ERROR=1`` shows the
-traceback instead). ``--dry-run`` counts the jobs and trials and exits (pathbench/dry_run.py);
-a first word from SUBCOMMANDS (``list``, ``describe``, ``data``) runs that command instead of Hydra.
+(pathbench.settings) before Hydra starts, and a multirun into a sweep folder whose every
+job is complete launches nothing (pathbench/complete_sweep.py); pathbench's own errors
+print as one line, ``pathbench: error: ...``, and exit with status 2
+(``HYDRA_FULL_ERROR=1`` shows the traceback instead). ``--dry-run`` counts the jobs and
+trials and exits (pathbench/dry_run.py); a first word from SUBCOMMANDS (``list``,
+``describe``, ``data``) runs that command instead of Hydra.
 """
 
 from __future__ import annotations
@@ -109,6 +111,7 @@ def dry_run(argv: list[str]) -> None:
 
 def main() -> None:
     """Entry point of the ``pathbench`` command."""
+    from pathbench.complete_sweep import complete_sweep
     from pathbench.settings.compose import check_command_line
 
     argv = sys.argv[1:]
@@ -121,6 +124,10 @@ def main() -> None:
     argv = expand_arguments([a for a in argv if a != "--dry-run"])
     if "--dry-run" in sys.argv[1:]:  # composes and checks every job itself
         dry_run(argv)
+        sys.exit(0)
+    done = reporting_errors("pathbench", lambda: complete_sweep(config_dir(), argv))
+    if done is not None:  # a multirun into a sweep whose every job is complete
+        done.finish()
         sys.exit(0)
     jobs = reporting_errors("pathbench", lambda: check_command_line(config_dir(), argv))
     if jobs:

@@ -50,16 +50,15 @@ def _out_dirs(cfg: DictConfig) -> tuple[Path, Path | None, str]:
 
 def _recorded(out_dir: Path, sweep_dir: Path | None, job: Any) -> int:
     """How many of the trials of ``job`` (a runner.JobTrials) the sweep holds already
-    (app.run_job's resume rule)."""
-    from pathbench.app import _recorded_elsewhere
+    (app.run_job's resume rule, app.trials_left)."""
+    from pathbench.app import trials_left
     from pathbench.results import is_job_folder, resume_keys
     from pathbench.resume_keys import ResumeKeys
 
     if not len(job):
         return 0
-    done = resume_keys(out_dir) if is_job_folder(out_dir) else ResumeKeys()
-    done |= _recorded_elsewhere(sweep_dir, out_dir, job.config_id)
-    return len(job) - sum(len(t) for t in job.missing(done))
+    held = resume_keys(out_dir) if is_job_folder(out_dir) else ResumeKeys()
+    return len(job) - sum(len(t) for t in trials_left(job, held, out_dir, sweep_dir))
 
 
 def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> JobCount:
@@ -90,9 +89,8 @@ def count_job(cfg: DictConfig, num: int, where: str, envs: dict[str, Any]) -> Jo
 def count_jobs(argv: list[str]) -> list[JobCount]:
     """Every job ``pathbench ARGV`` would run (ARGV as expanded by arguments.expand_arguments),
     each checked as before a run (a bad setting raises its one-line PathbenchError)."""
-    from pathbench.errors import ConfigError, PathbenchError
-    from pathbench.settings import check_job
-    from pathbench.settings.compose import _BASIC_SWEEPER, job_configs, plain
+    from pathbench.errors import ConfigError
+    from pathbench.settings.compose import _BASIC_SWEEPER, check_config, job_configs
 
     envs: dict[str, Any] = {}
     out = []
@@ -102,12 +100,7 @@ def count_jobs(argv: list[str]) -> list[JobCount]:
         if multirun and OmegaConf.select(cfg, "hydra.sweeper._target_") != _BASIC_SWEEPER:
             raise ConfigError(f"--dry-run counts the jobs of Hydra's basic sweeper only; "
                               f"hydra.sweeper is {OmegaConf.select(cfg, 'hydra.sweeper._target_')}")
-        try:  # every job's settings, as check_command_line checks them
-            check_job(plain(cfg))
-        except PathbenchError as exc:
-            if not where:
-                raise
-            raise ConfigError(f"in the job {where}: {exc}") from exc
+        check_config(cfg, where)  # every job's settings, as check_command_line checks them
         out.append(count_job(cfg, num, where, envs))
     return out
 

@@ -10,7 +10,6 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from pathbench.analysis.end_of_run import print_summary
 from pathbench.results import PARTS_DIR, TRIALS_FILE
 
 
@@ -23,7 +22,8 @@ class SweepSummary(Callback):
         if _report_is_current(sweep):
             print(f"report: {sweep / 'report'} is up to date (no trial of this sweep is newer)")
             return
-        from pathbench.analysis.sweep import load
+        from pathbench.analysis.end_of_run import print_summary  # pandas, scipy.stats: not
+        from pathbench.analysis.sweep import load  # for a report that is up to date
         from pathbench.report import write_report
 
         try:
