@@ -116,7 +116,6 @@ def _child_real(argv: list[str], report: str, summary: bool) -> None:
     import atexit
 
     from pathbench import app, cli, complete_sweep, results
-    from pathbench.analysis import end_of_run
     from pathbench.settings import compose
 
     out: dict = {"flush_s": 0.0, "imports_s": time.perf_counter() - _START}
@@ -134,6 +133,8 @@ def _child_real(argv: list[str], report: str, summary: bool) -> None:
         return wrapper
 
     if not summary:  # the single-run summary loads the whole job (pathbench.analysis)
+        from pathbench.analysis import end_of_run
+
         end_of_run.print_summary = lambda *a, **k: None
     app.run_job = timed("run_job_s", app.run_job)
     app.nothing_left = timed("done_checks_s", app.nothing_left)
@@ -244,6 +245,9 @@ def sweep(jobs: int, trials: int, keep: Path | None) -> None:
         hydra_before = _snapshot(root, hydra=True)
         again, again_wall = _run_child(argv)
         changed = sorted(k for k, v in _snapshot(root).items() if before.get(k) != v)
+        locks = [k for k in changed if k.endswith("/.trials.lock")]  # the holder's pid
+        changed = [f"{len(locks)} jobs' .trials.lock"] * bool(locks) + [
+            k for k in changed if k not in locks]
         hydra_changed = sum(hydra_before.get(k) != v
                             for k, v in _snapshot(root, hydra=True).items())
         parts = ", ".join(f"{name} {again.get(key, 0.0):.2f} s" for name, key in (
