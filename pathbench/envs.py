@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from pathbench.dynamic.config import build_world
 from pathbench.errors import EnvConfigError
 from pathbench.grid import Grid
 
@@ -177,9 +178,6 @@ def _attach_dynamic(cfg: Mapping[str, Any], kind: str, queries: list[Query]) -> 
                              f"(moving obstacles, robot speed, sensor) and a static env has none")
     if kind == "static":
         return queries
-    from pathbench.dynamic.config import build_world  # scipy and the dynamic kernels: not for
-    # a static env (the command's start, a resume's done-checks)
-
     for q in queries:
         build_world(str(cfg["name"]), block, q.grid, q.start, q.goal, env_seed=0)
     return [dataclasses.replace(q, dynamic=block) for q in queries]

@@ -99,6 +99,10 @@ def test_a_complete_multirun_launches_nothing_and_a_changed_one_launches(tmp_pat
     assert _files(sweep) == before  # no job folder, .hydra/ file or multirun.yaml touched
 
     assert complete_sweep(config_dir(), argv) is not None
+    with_pio = complete_sweep(config_dir(), expand_arguments(
+        [a.replace("sync_loose", "sync_loose,pio") for a in args]))
+    assert [line.startswith("skip: planner 'pio'") for line in with_pio.lines] == [
+        False] * 4 + [True] * 2  # a planner that does not apply has nothing left either
     for change in (["runner.trials=2"], ["seed=1"], ["smooth=bspline"]):
         assert complete_sweep(config_dir(), argv + change) is None, change
     _user_conf(tmp_path, -0.4, "a")  # a planner's config file changed
