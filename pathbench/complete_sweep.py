@@ -50,7 +50,6 @@ def complete_sweep(config_dir: Path, argv: list[str]) -> CompleteSweep | None:
     """The multirun ``pathbench ARGV`` when every one of its jobs has nothing left to run in
     its folder (each job's settings checked, as check_command_line checks them); None when
     ARGV is no multirun, or some job has trials to run."""
-    from pathbench.app import nothing_left
     from pathbench.settings.compose import check_config, multirun_jobs
 
     if not {"-m", "--multirun"} & set(argv):
@@ -61,6 +60,8 @@ def complete_sweep(config_dir: Path, argv: list[str]) -> CompleteSweep | None:
         folder = Path(str(cfg.hydra.sweep.dir))
         if not folder.is_dir():
             return None
+        from pathbench.app import nothing_left  # (pandas, the store) once a sweep folder is there
+
         check_config(cfg, where)
         out_dir = Path(os.path.abspath(folder / str(cfg.hydra.sweep.subdir)))  # as run_job's
         with read_write(cfg), open_dict(cfg):
