@@ -10,7 +10,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from pathbench.results import PARTS_DIR, TRIALS_FILE
+from pathbench.results import written_after_trials
 
 
 class SweepSummary(Callback):
@@ -19,7 +19,7 @@ class SweepSummary(Callback):
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep = Path(config.hydra.sweep.dir)
-        if _report_is_current(sweep):
+        if written_after_trials(sweep / "report" / "README.md", sweep):
             print(f"report: {sweep / 'report'} is up to date (no trial of this sweep is newer)")
             return
         from pathbench.analysis.end_of_run import print_summary  # pandas, scipy.stats: not
@@ -44,15 +44,6 @@ class SweepSummary(Callback):
                   f"retry with: pathbench-report {sweep}")
             return
         print(f"report: {readme}")
-
-
-def _report_is_current(sweep: Path) -> bool:
-    """The sweep's report was written after its newest trials file: nothing new ran."""
-    readme = sweep / "report" / "README.md"
-    if not readme.exists():
-        return False
-    files = [*sweep.rglob(TRIALS_FILE), *sweep.rglob(f"{PARTS_DIR}/part-*.parquet")]
-    return bool(files) and max(f.stat().st_mtime for f in files) < readme.stat().st_mtime
 
 
 class SweepProgress(Callback):

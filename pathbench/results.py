@@ -250,6 +250,15 @@ def is_job_folder(directory: Path) -> bool:
     return (directory / TRIALS_FILE).exists() or any((directory / PARTS_DIR).glob("part-*.parquet"))
 
 
+def written_after_trials(written: Path, folder: Path) -> bool:
+    """``written`` (a summary or a report) is newer than every trials file under ``folder``:
+    no trial was recorded since, so it still holds."""
+    if not written.exists():
+        return False
+    files = [*folder.rglob(TRIALS_FILE), *folder.rglob(f"{PARTS_DIR}/part-*.parquet")]
+    return bool(files) and max(f.stat().st_mtime for f in files) < written.stat().st_mtime
+
+
 def sweep_roots(files: Iterable[Path]) -> list[Path]:
     """The sweeps a set of trials files belongs to: a sweep is the folder holding its jobs."""
     return sorted({f.parent.parent for f in files})

@@ -8,16 +8,7 @@ from pathlib import Path
 from pathbench.analysis.render import to_csv, to_markdown
 from pathbench.analysis.summary import short, summary
 from pathbench.analysis.sweep import Sweep, load
-from pathbench.results import PARTS_DIR, TRIALS_FILE
-
-
-def written_after_trials(written: Path, folder: Path) -> bool:
-    """``written`` (a summary or a report) is newer than every trials file under ``folder``:
-    no trial was recorded since, so it still holds."""
-    if not written.exists():
-        return False
-    files = [*folder.rglob(TRIALS_FILE), *folder.rglob(f"{PARTS_DIR}/part-*.parquet")]
-    return bool(files) and max(f.stat().st_mtime for f in files) < written.stat().st_mtime
+from pathbench.results import written_after_trials
 
 
 def print_summary(directory: str | Path, sweep: Sweep | None = None) -> Path | None:
