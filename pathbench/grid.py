@@ -64,10 +64,14 @@ class Grid:
 
     def check_point(self, point: object, name: str = "point") -> np.ndarray:
         """Return ``point`` as a float array, or raise if it is outside the map or blocked."""
-        p = np.array(point, dtype=float).reshape(-1)  # a copy: writable, contiguous
+        # This runs twice per query: a copy (writable, contiguous) reshaped only when it is
+        # not flat already (reshape costs as much again), and the tests on Python floats.
+        p = np.array(point, dtype=float)
+        if p.ndim != 1:
+            p = p.reshape(-1)
         if p.shape != (2,):
             raise InvalidQueryError(f"{name} must be two finite numbers (x, y), got {point!r}")
-        x, y = float(p[0]), float(p[1])  # scalar tests: this runs twice per query
+        x, y = p.tolist()
         if not (math.isfinite(x) and math.isfinite(y)):
             raise InvalidQueryError(f"{name} must be two finite numbers (x, y), got {point!r}")
         h, w = self.occupancy.shape

@@ -10,8 +10,6 @@ import numpy as np
 from pathbench.grid import Grid
 from pathbench.kernels.polyline import BAD_GOAL, BAD_START, NOT_FINITE, VALID, check_polyline
 
-_END_TOLERANCE = 1e-9
-
 
 @dataclass(frozen=True)
 class PathCheck:
@@ -48,18 +46,18 @@ def validate_and_measure(grid: Grid, path: np.ndarray, start: np.ndarray | None 
         shape = f"path must be an N x 2 array with N >= 1, got shape {p.shape}"
         return PathCheck(False, shape), math.inf
     p = np.ascontiguousarray(p)
-    s = (0.0, 0.0) if start is None else np.asarray(start, dtype=float).reshape(2)
-    g = (0.0, 0.0) if goal is None else np.asarray(goal, dtype=float).reshape(2)
-    status, bad, length = check_polyline(grid.occupancy, p, float(s[0]), float(s[1]),
-                                         start is not None, float(g[0]), float(g[1]),
-                                         goal is not None, _END_TOLERANCE)
+    sx, sy = _xy(start)
+    gx, gy = _xy(goal)
+    status, bad, length = check_polyline(grid.occupancy, p, sx, sy, start is not None, gx, gy,
+                                         goal is not None)
     if status == VALID:
         return _VALID, length
     if status == NOT_FINITE:
         return PathCheck(False, "path contains NaN or infinite coordinates"), math.inf
     if status in (BAD_START, BAD_GOAL):
-        end, point, word = (s, p[0], "start") if status == BAD_START else (g, p[-1], "end")
+        end, point, word = (start, p[0], "start") if status == BAD_START else (goal, p[-1], "end")
         name = "start" if status == BAD_START else "goal"
+        end = np.asarray(end, dtype=float).reshape(2)
         return PathCheck(False, f"path does not {word} at the {name} {tuple(np.round(end, 9))}: "
                                 f"it {word}s at {tuple(np.round(point, 9))}"), math.inf
     a = p[bad]
@@ -67,3 +65,15 @@ def validate_and_measure(grid: Grid, path: np.ndarray, start: np.ndarray | None 
     return PathCheck(False, f"segment {bad} from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
                             f"crosses a blocked cell, leaves the map or squeezes between "
                             f"diagonal obstacles", bad), math.inf
+
+
+def _xy(point: np.ndarray | None) -> tuple[float, float]:
+    """An end point as two Python floats, (0, 0) for None (not checked). Runs twice per
+    plan(): a float array of shape (2,), what plan() passes, is neither copied nor reshaped."""
+    if point is None:
+        return 0.0, 0.0
+    xy = np.asarray(point, dtype=float)
+    if xy.shape != (2,):
+        xy = xy.reshape(2)
+    x, y = xy.tolist()
+    return x, y

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pathbench.kernels.line_of_sight import point_free, segment_free
+from pathbench.kernels.line_of_sight import first_bad_segment, point_free, segment_free
 
 
 def grid(rows: list[str]) -> np.ndarray:
@@ -223,3 +223,19 @@ def test_centre_to_centre_segments_match_exact_reference(case) -> None:
 def test_point_free_matches_exact_reference(case) -> None:
     occ, [(x, y)] = case
     assert bool(point_free(occ, float(x), float(y))) == ref_point_free(occ, x, y)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(0, 5).flatmap(grid_and_points))
+def test_first_bad_segment_matches_exact_reference(case) -> None:
+    """Each point is tested once, not once per segment: the index is still the first
+    segment (or, for one point, the point) the exact reference rejects."""
+    occ, points = case
+    path = np.array([(float(x), float(y)) for x, y in points]).reshape(-1, 2)
+    if len(points) == 1:
+        want = -1 if ref_point_free(occ, *points[0]) else 0
+    else:
+        bad = [i for i in range(len(points) - 1)
+               if not ref_segment_free(occ, points[i], points[i + 1])]
+        want = bad[0] if bad else -1
+    assert first_bad_segment(occ, path) == want, f"{points} on\n{occ.astype(int)}"

@@ -4,6 +4,10 @@ Free space model (docs/architecture.md, "Validity"): a point is free unless it l
 interior of the union of blocked cells, or on a lattice corner where two diagonally
 opposite cells are blocked (the "diagonal squeeze"). Cells outside the map count as
 blocked. A segment is free when every point on it is free.
+
+The helpers are compiled into their callers (``inline="always"``): checking a path of
+unit moves costs about a third less per segment than through calls (docs/benchmarks.md,
+"plan()'s fixed cost").
 """
 
 from __future__ import annotations
@@ -24,14 +28,14 @@ def blocked(occ: np.ndarray, x: int, y: int) -> bool:
     return occ[y, x]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def corner_squeezed(occ: np.ndarray, x: int, y: int) -> bool:
     """True when lattice point (x, y) sits between two diagonally opposite blocked cells."""
     return (blocked(occ, x - 1, y - 1) and blocked(occ, x, y)) or (
         blocked(occ, x, y - 1) and blocked(occ, x - 1, y))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def point_free(occ: np.ndarray, x: float, y: float) -> bool:
     """True when world point (x, y) is in free space (see module docstring)."""
     h, w = occ.shape
@@ -49,7 +53,7 @@ def point_free(occ: np.ndarray, x: float, y: float) -> bool:
     return not blocked(occ, ix, iy)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _axis_segment_free(occ: np.ndarray, fixed: float, a: float, b: float, horizontal: bool) -> bool:
     """Segment along one axis: ``fixed`` is y (horizontal) or x (vertical); a < b on the other."""
     f = math.floor(fixed)
@@ -85,14 +89,20 @@ def _axis_segment_free(occ: np.ndarray, fixed: float, a: float, b: float, horizo
 
 @nb.njit(cache=True)
 def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> bool:
-    """True when the closed segment (x0, y0)-(x1, y1) lies in free space.
+    """True when the closed segment (x0, y0)-(x1, y1) lies in free space: both ends free
+    (``point_free``) and its interior too (``_crossing_free``)."""
+    return point_free(occ, x0, y0) and point_free(occ, x1, y1) and _crossing_free(
+        occ, x0, y0, x1, y1)
 
-    Walks the cells the segment's interior crosses (Amanatides & Woo); where it passes
-    exactly through a lattice corner it checks the diagonal-squeeze rule instead of the two
-    cells it only touches at that point.
+
+@nb.njit(cache=True, inline="always")
+def _crossing_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> bool:
+    """True when the interior of the segment between two free points is free.
+
+    Walks the cells the interior crosses (Amanatides & Woo); where it passes exactly
+    through a lattice corner it checks the diagonal-squeeze rule instead of the two cells
+    it only touches at that point.
     """
-    if not (point_free(occ, x0, y0) and point_free(occ, x1, y1)):
-        return False
     dx, dy = x1 - x0, y1 - y0
     if dx == 0.0 and dy == 0.0:
         return True
@@ -135,11 +145,14 @@ def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) ->
 
 @nb.njit(cache=True)
 def first_bad_segment(occ: np.ndarray, path: np.ndarray) -> int:
-    """Index i of the first segment path[i]-path[i+1] not in free space, or -1 if all are free."""
+    """Index i of the first segment path[i]-path[i+1] not in free space, or -1 if all are free
+    (a single point: 0 unless it is free). ``segment_free`` of each segment, with each
+    point tested once, not once per segment it ends."""
     n = path.shape[0]
-    if n == 1:
-        return -1 if point_free(occ, path[0, 0], path[0, 1]) else 0
+    if n > 0 and not point_free(occ, path[0, 0], path[0, 1]):
+        return 0
     for i in range(n - 1):
-        if not segment_free(occ, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]):
+        if not (point_free(occ, path[i + 1, 0], path[i + 1, 1]) and _crossing_free(
+                occ, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1])):
             return i
     return -1

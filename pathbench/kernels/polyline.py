@@ -15,6 +15,7 @@ import numpy as np
 from pathbench.kernels.line_of_sight import first_bad_segment
 
 REPEAT_TOLERANCE = 1e-12  # consecutive points closer than this in both x and y are one point
+END_TOLERANCE = 1e-9  # how far (in x and in y) a path may end from its start or goal
 VALID, NOT_FINITE, BAD_START, BAD_GOAL, BAD_SEGMENT = 0, 1, 2, 3, 4
 _BLOCK = 128  # numpy's pairwise-summation block (PW_BLOCKSIZE)
 
@@ -85,7 +86,9 @@ def _block_sum(path: np.ndarray, lo: int, n: int) -> float:
 def _pairwise(path: np.ndarray, n: int) -> float:
     """Sum of the n segments in the order of numpy's pairwise_sum: blocks of at most 128,
     halves (rounded down to a multiple of 8) added recursively. An explicit stack, as
-    numba cannot cache recursive functions."""
+    numba cannot cache recursive functions, and not allocated for a single block."""
+    if n <= _BLOCK:
+        return _block_sum(path, 0, n)
     lo_stack = np.empty(130, np.int64)  # depth <= 64: n halves at every level
     n_stack = np.empty(130, np.int64)  # n == -1 marks "add the top two sums"
     sums = np.empty(66)
@@ -120,11 +123,10 @@ def polyline_length(path: np.ndarray) -> float:
 
 @nb.njit(cache=True)
 def check_polyline(occ: np.ndarray, path: np.ndarray, sx: float, sy: float, check_start: bool,
-                   gx: float, gy: float, check_goal: bool,
-                   tolerance: float) -> tuple[int, int, float]:
+                   gx: float, gy: float, check_goal: bool) -> tuple[int, int, float]:
     """(status, bad segment or -1, length) for an N x 2 polyline (N >= 1) on ``occ``.
 
-    Checks, in this order: every coordinate finite; the first point within ``tolerance``
+    Checks, in this order: every coordinate finite; the first point within END_TOLERANCE
     of (sx, sy) in both coordinates (with ``check_start``), the last of (gx, gy) (with
     ``check_goal``); every segment in free space (``first_bad_segment``). The length is
     computed when all pass, and is ``inf`` otherwise.
@@ -133,9 +135,9 @@ def check_polyline(occ: np.ndarray, path: np.ndarray, sx: float, sy: float, chec
     for i in range(n):
         if not (math.isfinite(path[i, 0]) and math.isfinite(path[i, 1])):
             return NOT_FINITE, -1, math.inf
-    if check_start and max(abs(path[0, 0] - sx), abs(path[0, 1] - sy)) > tolerance:
+    if check_start and max(abs(path[0, 0] - sx), abs(path[0, 1] - sy)) > END_TOLERANCE:
         return BAD_START, -1, math.inf
-    if check_goal and max(abs(path[n - 1, 0] - gx), abs(path[n - 1, 1] - gy)) > tolerance:
+    if check_goal and max(abs(path[n - 1, 0] - gx), abs(path[n - 1, 1] - gy)) > END_TOLERANCE:
         return BAD_GOAL, -1, math.inf
     bad = first_bad_segment(occ, path)
     if bad >= 0:

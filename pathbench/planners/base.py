@@ -107,7 +107,7 @@ class Planner(ABC):
         """
         s = grid.check_point(start, "start")
         g = grid.check_point(goal, "goal")
-        if isinstance(rng, np.random.Generator) or (rng is None and not self.stochastic):
+        if (rng is None and not self.stochastic) or isinstance(rng, np.random.Generator):
             generator = rng
         else:
             generator = np.random.default_rng(rng)
