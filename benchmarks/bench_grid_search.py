@@ -13,7 +13,8 @@ ratio of medians against pathbench's ``astar`` measured side by side in this one
 
 What is timed (time.perf_counter, garbage collector off during each scenario):
   pathbench astar / jps    pb.make(...).plan(grid, start, goal): the public call, with
-                           query checks, path building, validation and length
+                           query checks, path building, validation and length (start
+                           and goal are the scenario's arrays, made beforehand)
   astar / jps kernel       the numba search plan() runs, on cell indices, in the per-grid
                            workspace plan() reuses (astar_workspace_search on the grid's
                            move masks, jps_workspace_search)
@@ -115,7 +116,8 @@ class PathbenchPlan(Contender):
         self.planner.warmup()
 
     def prepare(self, sc: pb.Scenario) -> Call:
-        return lambda: self.planner.plan(self.grid, sc.start, sc.goal)
+        start, goal = sc.start, sc.goal  # made untimed, as pyastar2d's cells are
+        return lambda: self.planner.plan(self.grid, start, goal)
 
     def cells(self, result: pb.PlanResult) -> np.ndarray:
         assert result.success, result.status
