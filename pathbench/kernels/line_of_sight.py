@@ -5,9 +5,10 @@ interior of the union of blocked cells, or on a lattice corner where two diagona
 opposite cells are blocked (the "diagonal squeeze"). Cells outside the map count as
 blocked. A segment is free when every point on it is free.
 
-The helpers are compiled into their callers (``inline="always"``): checking a path of
-unit moves costs about a third less per segment than through calls (docs/benchmarks.md,
-"plan()'s fixed cost").
+``_axis_segment_free`` is compiled into its one caller (``inline="always"``): a path of
+unit moves costs about 15% less per segment to check than through the call.
+Inlining the other helpers too saves a little more but makes the first compile of the
+kernels that use them up to three times as long (docs/benchmarks.md, "plan()'s fixed cost").
 """
 
 from __future__ import annotations
@@ -28,14 +29,14 @@ def blocked(occ: np.ndarray, x: int, y: int) -> bool:
     return occ[y, x]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def corner_squeezed(occ: np.ndarray, x: int, y: int) -> bool:
     """True when lattice point (x, y) sits between two diagonally opposite blocked cells."""
     return (blocked(occ, x - 1, y - 1) and blocked(occ, x, y)) or (
         blocked(occ, x, y - 1) and blocked(occ, x - 1, y))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def point_free(occ: np.ndarray, x: float, y: float) -> bool:
     """True when world point (x, y) is in free space (see module docstring)."""
     h, w = occ.shape
@@ -95,7 +96,7 @@ def segment_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) ->
         occ, x0, y0, x1, y1)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
 def _crossing_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> bool:
     """True when the interior of the segment between two free points is free.
 
@@ -106,10 +107,10 @@ def _crossing_free(occ: np.ndarray, x0: float, y0: float, x1: float, y1: float) 
     dx, dy = x1 - x0, y1 - y0
     if dx == 0.0 and dy == 0.0:
         return True
-    if dy == 0.0:
-        return _axis_segment_free(occ, y0, min(x0, x1), max(x0, x1), True)
-    if dx == 0.0:
-        return _axis_segment_free(occ, x0, min(y0, y1), max(y0, y1), False)
+    if dx == 0.0 or dy == 0.0:  # one call site: inlined once
+        horizontal = dy == 0.0
+        fixed, a, b = (y0, x0, x1) if horizontal else (x0, y0, y1)
+        return _axis_segment_free(occ, fixed, min(a, b), max(a, b), horizontal)
     sx = 1 if dx > 0 else -1
     sy = 1 if dy > 0 else -1
     cx = int(math.floor(x0)) if dx > 0 else int(math.ceil(x0)) - 1
