@@ -58,8 +58,8 @@ def validate_and_measure(grid: Grid, path: np.ndarray, start: np.ndarray | None 
         end, point, word = (start, p[0], "start") if status == BAD_START else (goal, p[-1], "end")
         name = "start" if status == BAD_START else "goal"
         end = np.asarray(end, dtype=float).reshape(2)
-        return PathCheck(False, f"path does not {word} at the {name} {tuple(np.round(end, 9))}: "
-                                f"it {word}s at {tuple(np.round(point, 9))}"), math.inf
+        return PathCheck(False, f"path does not {word} at the {name} {_point(end)}: "
+                                f"it {word}s at {_point(point)}"), math.inf
     a = p[bad]
     b = p[min(bad + 1, len(p) - 1)]
     return PathCheck(False, f"segment {bad} from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
@@ -77,3 +77,9 @@ def _xy(point: np.ndarray | None) -> tuple[float, float]:
         xy = xy.reshape(2)
     x, y = xy.tolist()
     return x, y
+
+
+def _point(p: np.ndarray) -> str:
+    """``(x, y)`` to 9 decimals, as plain numbers (numpy 2 would print ``np.float64(x)``)."""
+    x, y = (round(float(v), 9) for v in p)
+    return f"({x:g}, {y:g})"

@@ -38,10 +38,10 @@ def test_every_input_form_gives_the_same_verdict_and_length(path, ends) -> None:
     (np.zeros((3, 3)), None, None, r"got shape \(3, 3\)$", -1),
     ([[0.5, 0.5], [np.nan, 1.0]], None, None,
      r"^path contains NaN or infinite coordinates$", -1),
-    (AROUND, (0.5, 1.5), None, r"^path does not start at the start \(.*0\.5.*1\.5.*\): "
-                               r"it starts at \(.*0\.5.*0\.5.*\)$", -1),
-    (AROUND, None, (1.5, 4.5), r"^path does not end at the goal \(.*1\.5.*4\.5.*\): "
-                               r"it ends at \(.*0\.5.*4\.5.*\)$", -1),
+    (AROUND, (0.5, 1.5), None, r"^path does not start at the start \(0\.5, 1\.5\): "
+                               r"it starts at \(0\.5, 0\.5\)$", -1),
+    (AROUND, None, (1.5, 4.5), r"^path does not end at the goal \(1\.5, 4\.5\): "
+                               r"it ends at \(0\.5, 4\.5\)$", -1),
     (AROUND[[0, 3]], None, None, r"^segment 0 from \(0\.5, 0\.5\) to \(0\.5, 4\.5\) crosses a "
                                  r"blocked cell, leaves the map or squeezes between diagonal "
                                  r"obstacles$", 0),
