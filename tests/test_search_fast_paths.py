@@ -18,6 +18,8 @@ from pathbench.kernels.heap import (
     entry_heap,
     entry_pop,
     entry_push,
+    flat_pop,
+    flat_push,
     heap_new,
     heap_new_bits,
     heap_pop,
@@ -76,16 +78,20 @@ def run_heap(ops: list[tuple[float, float, int] | None], bits: bool) -> list[int
     return out
 
 
-def run_entry_heap(ops: list[tuple[float, float, int] | None]) -> list[int]:
-    """``run_heap`` on the interleaved storage with ``int_key`` keys."""
+def run_entry_heap(ops: list[tuple[float, float, int] | None], flat: bool) -> list[int]:
+    """``run_heap`` on the interleaved storage with ``int_key`` keys, through the row
+    functions or on the flat view."""
     h = entry_heap(len(ops) + 1)
+    push, pop = (flat_push, flat_pop) if flat else (entry_push, entry_pop)
+    if flat:
+        h = h.reshape(-1)
     size, out = 0, []
     for op in ops:
         if op is not None:
             a, b, item = op
-            size = entry_push(h, size, int_key(a), ~int_key(-b), item)
+            size = push(h, size, int_key(a), ~int_key(-b), item)
         elif size:
-            item, size = entry_pop(h, size)
+            item, size = pop(h, size)
             out.append(int(item))
     return out
 
@@ -100,7 +106,8 @@ def test_heap_pops_in_the_swapping_heaps_order(raw) -> None:
     expected = swap_heap_order(ops)
     assert run_heap(ops, bits=False) == expected
     assert run_heap(ops, bits=True) == expected
-    assert run_entry_heap(ops) == expected
+    assert run_entry_heap(ops, flat=False) == expected
+    assert run_entry_heap(ops, flat=True) == expected
 
 
 @given(st.floats(0.0, 1e300), st.floats(0.0, 1e300))

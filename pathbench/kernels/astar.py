@@ -7,7 +7,7 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
+from pathbench.kernels.heap import entry_grow, entry_heap, flat_pop, flat_push, int_key
 from pathbench.kernels.octile import COST, DX, DY, octile, padded, step_allowed, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
@@ -50,32 +50,51 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
     if not weight >= 0.0:
         raise ValueError("astar: the heuristic weight must be >= 0")
     wp = moves.shape[1]
-    legal = moves.reshape(-1)
-    offset = DY * wp + DX
-    closed = stamp + 1
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
     parent[start] = start
     mark[start] = stamp
     h0 = weight * octile(sx, sy, gx, gy)
-    size = entry_push(heap, 0, int_key(h0), ~int_key(0.0), start)
+    size = flat_push(heap.reshape(-1), 0, int_key(h0), ~int_key(0.0), start)
     expansions = 0
-    while size > 0:
-        node, size = entry_pop(heap, size)
+    while True:
+        size, expansions = _expand(moves.reshape(-1), wp, goal, gx, gy, weight, g, parent,
+                                   mark, heap.reshape(-1), stamp, size, expansions)
+        if mark[goal] == stamp + 1:
+            cells = trace_back(parent, goal, wp)
+            cells -= 1  # padded -> map cells
+            return cells, expansions
+        if size == 0:
+            return np.empty((0, 2), np.int64), expansions
+        heap = entry_grow(heap)
+
+
+@nb.njit(cache=True)
+def _expand(legal: np.ndarray, wp: int, goal: int, gx: int, gy: int, weight: float,
+            g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
+            stamp: int, size: int, expansions: int) -> tuple[int, int]:
+    """The loop of ``astar_workspace_search`` on the open list ``heap[:3 * size]`` (the flat
+    view, ``heap.flat_pop``), until the goal is closed, the list is empty, or it has no room
+    for one more expansion's 8 pushes (the caller grows it and calls again); returns
+    (size, expansions). A function of its own so that no array is reassigned in the loop:
+    numba would count references to the heap on every expansion (two calls into its
+    runtime). Cell indices are unsigned: no negative-index wraparound per access."""
+    offset = (DY * wp + DX).astype(np.uint64)  # negative offsets wrap, as they should
+    closed = stamp + 1
+    room = heap.shape[0] // 3 - 7  # a pop, then up to 8 pushes
+    while 0 < size <= room:
+        item, size = flat_pop(heap, size)
+        node = np.uint64(item)
         if mark[node] == closed:
             continue
         mark[node] = closed
         expansions += 1
-        if node == goal:
-            cells = trace_back(parent, goal, wp)
-            cells -= 1  # padded -> map cells
-            return cells, expansions
-        x, y = node % wp - 1, node // wp - 1
+        if item == goal:
+            break
+        x, y = item % wp - 1, item // wp - 1
         gn = g[node]
-        while size + 8 > heap.shape[0]:  # room for this node's pushes
-            heap = entry_grow(heap)
         for d in range(8):
-            if not step_allowed(legal, node, d, wp):  # octile.move_allowed
+            if not step_allowed(legal, item, d, wp):  # octile.move_allowed
                 continue
             v = node + offset[d]
             mv = mark[v]
@@ -84,11 +103,11 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
             cand = gn + COST[d]
             if mv != stamp or cand < g[v]:
                 g[v] = cand
-                parent[v] = node
+                parent[v] = item
                 mark[v] = stamp
                 f = cand + weight * octile(x + DX[d], y + DY[d], gx, gy)
-                size = entry_push(heap, size, int_key(f), ~int_key(cand), v)
-    return np.empty((0, 2), np.int64), expansions
+                size = flat_push(heap, size, int_key(f), ~int_key(cand), np.int64(v))
+    return size, expansions
 
 
 @nb.njit(cache=True)

@@ -4,7 +4,8 @@ Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_gr
 doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
 (``heap_new_bits``): the functions compile for either, and integer keys compare faster.
 ``entry_heap`` and its functions are the same heap with each entry's keys and item in
-one row (the storage the grid searches' workspaces keep).
+one row (the storage the grid searches' workspaces keep); ``flat_push``/``flat_pop`` work
+on the flat view of that storage.
 ``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
 whose keys are non-negative can use integer keys and pop in exactly the same order.
 
@@ -182,4 +183,53 @@ def entry_pop(h: np.ndarray, size: int) -> tuple[int, int]:
         else:
             break
     h[i, 0], h[i, 1], h[i, 2] = a1, a2, moving
+    return item, size
+
+
+# The same heap on the flat view of that storage, ``h.reshape(-1)`` of an ``entry_heap``:
+# entry i at offsets 3i, 3i + 1, 3i + 2. Sifting tracks the offset itself (3 is a constant
+# multiplier, the row stride of the 2-d array is not), so each level's address costs one
+# add, not a multiply; the A* kernel's open list.
+_3 = np.uint64(3)
+_4 = np.uint64(4)
+
+
+@nb.njit(cache=True, inline="always")
+def flat_push(h: np.ndarray, size: int, key1: int, key2: int, item: int) -> int:
+    """``entry_push`` on the flat view (``entry_heap(n).reshape(-1)``): same comparisons,
+    same array."""
+    i = np.uint64(size)
+    j = _3 * i
+    while i > _0:
+        i = (i - _1) >> _1
+        p = _3 * i
+        if _before(key1, key2, h[p], h[p + _1]):
+            h[j], h[j + _1], h[j + _2] = h[p], h[p + _1], h[p + _2]
+            j = p
+        else:
+            break
+    h[j], h[j + _1], h[j + _2] = key1, key2, item
+    return size + 1
+
+
+@nb.njit(cache=True, inline="always")
+def flat_pop(h: np.ndarray, size: int) -> tuple[int, int]:
+    """``entry_pop`` on the flat view: removes the smallest entry; (item, new size)."""
+    item = h[2]
+    size -= 1
+    m = _3 * np.uint64(size)  # the last entry, to sift down from the root
+    a1, a2, moving = h[m], h[m + _1], h[m + _2]
+    j = _0
+    c = _3  # the left child of the hole j
+    while c < m:
+        if c + _3 < m and _before(h[c + _3], h[c + _4], h[c], h[c + _1]):
+            c += _3
+        b1, b2 = h[c], h[c + _1]
+        if _before(b1, b2, a1, a2):
+            h[j], h[j + _1], h[j + _2] = b1, b2, h[c + _2]
+            j = c
+            c = _2 * c + _3
+        else:
+            break
+    h[j], h[j + _1], h[j + _2] = a1, a2, moving
     return item, size
