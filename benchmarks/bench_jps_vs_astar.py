@@ -33,6 +33,8 @@ from __future__ import annotations
 import argparse
 import datetime
 import gc
+import hashlib
+import importlib
 import importlib.util
 import os
 import random
@@ -64,16 +66,28 @@ Query = tuple[int, int, int, int]
 
 
 def load_before(rev: str, name: str) -> ModuleType:
-    """pathbench/kernels/NAME.py as of git revision ``rev``, imported as a separate module."""
-    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/{name}.py"],
-                         check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp()) / f"{name}_before.py"
-    path.write_text(src)
-    spec = importlib.util.spec_from_file_location(f"{name}_before", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    """pathbench/kernels/NAME.py as of git revision ``rev``, imported with the kernels it
+    imports as of ``rev`` too: that revision's ``pathbench/kernels`` as a package of its own
+    (the kernels import only each other), so it runs on the helpers it was written for."""
+    package = "kernels_" + hashlib.sha1(rev.encode()).hexdigest()[:12]
+    if package not in sys.modules:
+        git = ["git", "-C", str(ROOT)]
+        listing = subprocess.run([*git, "ls-tree", "--name-only", rev, "pathbench/kernels/"],
+                                 check=True, capture_output=True, text=True).stdout.split()
+        folder = Path(tempfile.mkdtemp()) / package
+        folder.mkdir()
+        for path in listing:
+            if path.endswith(".py"):
+                src = subprocess.run([*git, "show", f"{rev}:{path}"], check=True,
+                                     capture_output=True, text=True).stdout
+                (folder / Path(path).name).write_text(
+                    src.replace("pathbench.kernels.", f"{package}."))
+        spec = importlib.util.spec_from_file_location(
+            package, folder / "__init__.py", submodule_search_locations=[str(folder)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[package] = module
+        spec.loader.exec_module(module)
+    return importlib.import_module(f"{package}.{name}")
 
 
 def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:

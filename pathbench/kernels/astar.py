@@ -8,7 +8,7 @@ import numba as nb
 import numpy as np
 
 from pathbench.kernels.heap import entry_grow, entry_heap, flat_pop, flat_push, int_key
-from pathbench.kernels.octile import COST, DX, DY, octile, padded, step_allowed, trace_back
+from pathbench.kernels.octile import COST, DX, DY, cell_moves, octile, padded, trace_back
 from pathbench.kernels.polyline import tidy_polyline
 
 
@@ -34,8 +34,8 @@ def astar_workspace_search(moves: np.ndarray, sx: int, sy: int, gx: int, gy: int
                            weight: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
                            heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
     """``astar_search`` in caller-owned arrays; ``moves = octile.move_masks(padded(occ))``
-    (or ``padded(occ)`` itself, whose moves are then tested as the search makes them:
-    ``octile.step_allowed``; the same search).
+    (or ``padded(occ)`` itself, whose moves are then made for each expanded cell:
+    ``octile.cell_moves``; the same search).
 
     ``g`` (float64), ``parent`` and ``mark`` (int32) have ``moves.size`` entries, indexed
     like ``moves.ravel()``, and keep their contents between searches: ``mark[v] == stamp``
@@ -93,8 +93,9 @@ def _expand(legal: np.ndarray, wp: int, goal: int, gx: int, gy: int, weight: flo
             break
         x, y = item % wp - 1, item // wp - 1
         gn = g[node]
+        allowed = cell_moves(legal, item, wp)  # bit d: octile.move_allowed, direction d
         for d in range(8):
-            if not step_allowed(legal, item, d, wp):  # octile.move_allowed
+            if not (allowed >> d) & 1:
                 continue
             v = node + offset[d]
             mv = mark[v]

@@ -68,14 +68,15 @@ def padded(occ: np.ndarray) -> np.ndarray:
     return out
 
 
-def step_allowed(moves: np.ndarray, p: int, d: int, wp: int) -> bool:
-    """May the search step in direction d from free padded cell ``p`` (flat index, row width
-    ``wp``)? Read from the flat ``move_masks`` (uint8), or tested on the flat padded grid
-    itself (bool) as ``move_allowed`` does: a search that allocates per call then builds no
-    masks for cells it never expands."""
+def cell_moves(moves: np.ndarray, p: int, wp: int) -> int:
+    """The legal moves of free padded cell ``p`` (flat index, row width ``wp``) as a mask,
+    bit d set when the step in direction d obeys ``move_allowed``: read from the flat
+    ``move_masks`` (uint8), or made from the flat padded grid itself (bool) as
+    ``move_masks`` makes it: a search that allocates per call then builds no masks for
+    cells it never expands."""
     if moves.dtype == np.uint8:
-        return bool((moves[p] >> d) & 1)
-    return _step_free(moves, p, d, wp)
+        return int(moves[p])
+    return _grid_moves(moves, p, wp)
 
 
 @nb.njit(cache=True, inline="always")
@@ -86,13 +87,23 @@ def _step_free(blocked: np.ndarray, p: int, d: int, wp: int) -> bool:
         d >= 4 and (blocked[p + DX[d]] or blocked[p + DY[d] * wp])))
 
 
-@overload(step_allowed, inline="always")
-def _step_allowed_overload(moves, p, d, wp):
+@nb.njit(cache=True, inline="always")
+def _grid_moves(blocked: np.ndarray, p: int, wp: int) -> int:
+    """``cell_moves`` on the flat padded grid: one ``_step_free`` test per direction."""
+    m = 0
+    for d in range(8):
+        if _step_free(blocked, p, d, wp):
+            m |= 1 << d
+    return m
+
+
+@overload(cell_moves, inline="always")
+def _cell_moves_overload(moves, p, wp):
     if moves.dtype == types.uint8:
-        return lambda moves, p, d, wp: (moves[p] >> d) & 1 != 0
+        return lambda moves, p, wp: moves[p]
     if moves.dtype == types.boolean:
-        return lambda moves, p, d, wp: _step_free(moves, p, d, wp)
-    raise TypeError("step_allowed: moves must be uint8 masks or the bool padded grid")
+        return lambda moves, p, wp: _grid_moves(moves, p, wp)
+    raise TypeError("cell_moves: moves must be uint8 masks or the bool padded grid")
 
 
 @nb.njit(cache=True)
@@ -106,12 +117,7 @@ def move_masks(pad: np.ndarray) -> np.ndarray:
     out = np.zeros(hp * wp, np.uint8)
     for y in range(1, hp - 1):
         for p in range(y * wp + 1, y * wp + wp - 1):  # the border keeps every step inside
-            if blocked[p]:
-                continue
-            m = 0
-            for d in range(8):
-                if _step_free(blocked, p, d, wp):
-                    m |= 1 << d
-            out[p] = m
+            if not blocked[p]:
+                out[p] = _grid_moves(blocked, p, wp)
     return out.reshape(hp, wp)
 
