@@ -36,6 +36,7 @@ import gc
 import hashlib
 import importlib
 import importlib.util
+import inspect
 import os
 import random
 import statistics
@@ -129,20 +130,34 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
                                                       (gx + 0.5, gy + 0.5)),
     }
     if old is not None:
-        old_astar, old_jps = old
-        n = ws.padded.size
-        g, parent, mark = np.empty(n), np.empty(n, np.int64), np.zeros(n, np.int64)
-        stamp = [-1]
-
-        def next_stamp() -> int:
-            stamp[0] += 2
-            return stamp[0]
-
-        out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
-            ws.padded, sx, sy, gx, gy, 1.0, g, parent, mark, next_stamp())
-        out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, next_stamp())
+        out.update(before_calls(ws, *old))
     return out
+
+
+def before_calls(ws: SearchWorkspace, old_astar: ModuleType, old_jps: ModuleType,
+                 old_heap: ModuleType) -> dict[str, Callable]:
+    """The --before revision's kernels in arrays of their own, called as that revision asks:
+    c9ed1c3's take the padded grid and int64 parent/mark and no heap; later ones (with a
+    ``heap`` parameter) the move masks, int32 parent/mark and ``heap.entry_heap`` storage,
+    as the workspace holds them."""
+    n = ws.padded.size
+    takes_heap = "heap" in inspect.signature(old_astar.astar_workspace_search.py_func).parameters
+    index = np.int32 if takes_heap else np.int64
+    g, parent, mark = np.empty(n), np.empty(n, index), np.zeros(n, index)
+    heap = (old_heap.entry_heap(n + 8),) if takes_heap else ()
+    moves = ws.moves if takes_heap else ws.padded
+    stamp = [-1]
+
+    def next_stamp() -> int:
+        stamp[0] += 2
+        return stamp[0]
+
+    return {
+        "A* kernel before": lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
+            moves, sx, sy, gx, gy, 1.0, g, parent, mark, *heap, next_stamp()),
+        "JPS kernel before": lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, *heap, next_stamp()),
+    }
 
 
 def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None) -> dict:
@@ -211,7 +226,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
     args = ap.parse_args()
-    old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
+    old = tuple(load_before(args.before, name) for name in ("astar", "jps", "heap")) \
         if args.before else None
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
           f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds")
