@@ -5,9 +5,10 @@ revision, all measured side by side in one process.
 On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
 length. Every query runs ``--repeats`` rounds; a round times each contender once, in an
-order shuffled per round (seeded), with ``time.perf_counter`` and the garbage collector
-off; a contender's time on a query is the median of its rounds. The table shows medians
-over the queries.
+order shuffled per round (seeded), with ``time.perf_counter`` (or, with ``--clock thread``,
+``time.thread_time``: CPU time of this thread, which a loaded machine inflates less) and
+the garbage collector off; a contender's time on a query is the median of its rounds. The
+table shows medians over the queries.
 
     kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
                     per-grid workspace plan() reuses (SearchWorkspace)
@@ -25,7 +26,7 @@ checked against A*'s length (1e-9).
 den520d file, start in the top-left cell of its block and goal in the bottom-right one.
 
     NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before c9ed1c3]
-        [--scenarios 20] [--repeats 7]
+        [--scenarios 20] [--repeats 7] [--clock wall|thread]
 """
 
 from __future__ import annotations
@@ -160,7 +161,8 @@ def before_calls(ws: SearchWorkspace, old_astar: ModuleType, old_jps: ModuleType
     }
 
 
-def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None) -> dict:
+def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None,
+            clock: Callable[[], float]) -> dict:
     """Per contender, the median seconds per query; A*'s expansions; checks the paths."""
     ws = SearchWorkspace(grid)
     ws.jumps()
@@ -185,18 +187,18 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         try:
             for _ in range(repeats):
                 for k in order.sample(list(calls), len(calls)):
-                    t0 = time.perf_counter()
+                    t0 = clock()
                     calls[k](*q)
-                    rounds[k].append(time.perf_counter() - t0)
+                    rounds[k].append(clock() - t0)
         finally:
             gc.enable()
         for k in calls:
             times[k].append(statistics.median(rounds[k]))
     table_s = []
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0 = clock()
         jump_table(ws.padded)
-        table_s.append(time.perf_counter() - t0)
+        table_s.append(clock() - t0)
     return {"times": times, "expansions": expansions, "table": statistics.median(table_s)}
 
 
@@ -225,11 +227,15 @@ def main() -> None:
     ap.add_argument("--scenarios", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
+    ap.add_argument("--clock", choices=["wall", "thread"], default="wall",
+                    help="time.perf_counter (wall) or time.thread_time (this thread's CPU)")
     args = ap.parse_args()
     old = tuple(load_before(args.before, name) for name in ("astar", "jps", "heap")) \
         if args.before else None
+    clock = time.thread_time if args.clock == "thread" else time.perf_counter
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
-          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds")
+          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds, "
+          f"{args.clock} clock")
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
         head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
@@ -239,7 +245,7 @@ def main() -> None:
     print("|---|" + "---:|" * (len(head) - 1))
     for name in args.maps:
         grid, queries = load_case(name, args.scenarios)
-        print(row(name, grid, measure(grid, queries, args.repeats, old), old is not None),
+        print(row(name, grid, measure(grid, queries, args.repeats, old, clock), old is not None),
               flush=True)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
