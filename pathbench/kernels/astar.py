@@ -74,11 +74,12 @@ def _expand(legal: np.ndarray, wp: int, goal: int, gx: int, gy: int, weight: flo
             g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
             stamp: int, size: int, expansions: int) -> tuple[int, int]:
     """The loop of ``astar_workspace_search`` on the open list ``heap[:3 * size]`` (the flat
-    view, ``heap.flat_pop``), until the goal is closed, the list is empty, or it has no room
-    for one more expansion's 8 pushes (the caller grows it and calls again); returns
-    (size, expansions). A function of its own so that no array is reassigned in the loop:
-    numba would count references to the heap on every expansion (two calls into its
-    runtime). Cell indices are unsigned: no negative-index wraparound per access."""
+    view of its storage: ``kernels.heap.flat_pop``), until the goal is closed, the list is
+    empty, or it has no room for one more expansion's 8 pushes (the caller grows it and
+    calls again); returns (size, expansions). A function of its own so that no array is
+    reassigned in the loop: numba would count references to the heap on every expansion
+    (two calls into its runtime). Cell indices are unsigned: no negative-index wraparound
+    per access."""
     offset = (DY * wp + DX).astype(np.uint64)  # negative offsets wrap, as they should
     closed = stamp + 1
     room = heap.shape[0] // 3 - 7  # a pop, then up to 8 pushes
