@@ -5,9 +5,10 @@ revision, all measured side by side in one process.
 On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
 length. Every query runs ``--repeats`` rounds; a round times each contender once, in an
-order shuffled per round (seeded), with ``time.perf_counter`` and the garbage collector
-off; a contender's time on a query is the median of its rounds. The table shows medians
-over the queries.
+order shuffled per round (seeded), with ``time.perf_counter`` (or, with ``--clock thread``,
+``time.thread_time``: CPU time of this thread, which a loaded machine inflates less) and
+the garbage collector off; a contender's time on a query is the median of its rounds. The
+table shows medians over the queries.
 
     kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
                     per-grid workspace plan() reuses (SearchWorkspace)
@@ -25,7 +26,7 @@ checked against A*'s length (1e-9).
 den520d file, start in the top-left cell of its block and goal in the bottom-right one.
 
     NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before c9ed1c3]
-        [--scenarios 20] [--repeats 7]
+        [--scenarios 20] [--repeats 7] [--clock wall|thread]
 """
 
 from __future__ import annotations
@@ -33,7 +34,10 @@ from __future__ import annotations
 import argparse
 import datetime
 import gc
+import hashlib
+import importlib
 import importlib.util
+import inspect
 import os
 import random
 import statistics
@@ -64,16 +68,28 @@ Query = tuple[int, int, int, int]
 
 
 def load_before(rev: str, name: str) -> ModuleType:
-    """pathbench/kernels/NAME.py as of git revision ``rev``, imported as a separate module."""
-    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/{name}.py"],
-                         check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp()) / f"{name}_before.py"
-    path.write_text(src)
-    spec = importlib.util.spec_from_file_location(f"{name}_before", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    """pathbench/kernels/NAME.py as of git revision ``rev``, imported with the kernels it
+    imports as of ``rev`` too: that revision's ``pathbench/kernels`` as a package of its own
+    (the kernels import only each other), so it runs on the helpers it was written for."""
+    package = "kernels_" + hashlib.sha1(rev.encode()).hexdigest()[:12]
+    if package not in sys.modules:
+        git = ["git", "-C", str(ROOT)]
+        listing = subprocess.run([*git, "ls-tree", "--name-only", rev, "pathbench/kernels/"],
+                                 check=True, capture_output=True, text=True).stdout.split()
+        folder = Path(tempfile.mkdtemp()) / package
+        folder.mkdir()
+        for path in listing:
+            if path.endswith(".py"):
+                src = subprocess.run([*git, "show", f"{rev}:{path}"], check=True,
+                                     capture_output=True, text=True).stdout
+                (folder / Path(path).name).write_text(
+                    src.replace("pathbench.kernels.", f"{package}."))
+        spec = importlib.util.spec_from_file_location(
+            package, folder / "__init__.py", submodule_search_locations=[str(folder)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[package] = module
+        spec.loader.exec_module(module)
+    return importlib.import_module(f"{package}.{name}")
 
 
 def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:
@@ -115,23 +131,38 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
                                                       (gx + 0.5, gy + 0.5)),
     }
     if old is not None:
-        old_astar, old_jps = old
-        n = ws.padded.size
-        g, parent, mark = np.empty(n), np.empty(n, np.int64), np.zeros(n, np.int64)
-        stamp = [-1]
-
-        def next_stamp() -> int:
-            stamp[0] += 2
-            return stamp[0]
-
-        out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
-            ws.padded, sx, sy, gx, gy, 1.0, g, parent, mark, next_stamp())
-        out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, next_stamp())
+        out.update(before_calls(ws, *old))
     return out
 
 
-def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None) -> dict:
+def before_calls(ws: SearchWorkspace, old_astar: ModuleType, old_jps: ModuleType,
+                 old_heap: ModuleType) -> dict[str, Callable]:
+    """The --before revision's kernels in arrays of their own, called as that revision asks:
+    c9ed1c3's take the padded grid and int64 parent/mark and no heap; later ones (with a
+    ``heap`` parameter) the move masks, int32 parent/mark and ``heap.entry_heap`` storage,
+    as the workspace holds them."""
+    n = ws.padded.size
+    takes_heap = "heap" in inspect.signature(old_astar.astar_workspace_search.py_func).parameters
+    index = np.int32 if takes_heap else np.int64
+    g, parent, mark = np.empty(n), np.empty(n, index), np.zeros(n, index)
+    heap = (old_heap.entry_heap(n + 8),) if takes_heap else ()
+    moves = ws.moves if takes_heap else ws.padded
+    stamp = [-1]
+
+    def next_stamp() -> int:
+        stamp[0] += 2
+        return stamp[0]
+
+    return {
+        "A* kernel before": lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
+            moves, sx, sy, gx, gy, 1.0, g, parent, mark, *heap, next_stamp()),
+        "JPS kernel before": lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, *heap, next_stamp()),
+    }
+
+
+def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None,
+            clock: Callable[[], float]) -> dict:
     """Per contender, the median seconds per query; A*'s expansions; checks the paths."""
     ws = SearchWorkspace(grid)
     ws.jumps()
@@ -156,18 +187,18 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         try:
             for _ in range(repeats):
                 for k in order.sample(list(calls), len(calls)):
-                    t0 = time.perf_counter()
+                    t0 = clock()
                     calls[k](*q)
-                    rounds[k].append(time.perf_counter() - t0)
+                    rounds[k].append(clock() - t0)
         finally:
             gc.enable()
         for k in calls:
             times[k].append(statistics.median(rounds[k]))
     table_s = []
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0 = clock()
         jump_table(ws.padded)
-        table_s.append(time.perf_counter() - t0)
+        table_s.append(clock() - t0)
     return {"times": times, "expansions": expansions, "table": statistics.median(table_s)}
 
 
@@ -196,11 +227,15 @@ def main() -> None:
     ap.add_argument("--scenarios", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
+    ap.add_argument("--clock", choices=["wall", "thread"], default="wall",
+                    help="time.perf_counter (wall) or time.thread_time (this thread's CPU)")
     args = ap.parse_args()
-    old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
+    old = tuple(load_before(args.before, name) for name in ("astar", "jps", "heap")) \
         if args.before else None
+    clock = time.thread_time if args.clock == "thread" else time.perf_counter
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
-          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds")
+          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds, "
+          f"{args.clock} clock")
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
         head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
@@ -210,7 +245,7 @@ def main() -> None:
     print("|---|" + "---:|" * (len(head) - 1))
     for name in args.maps:
         grid, queries = load_case(name, args.scenarios)
-        print(row(name, grid, measure(grid, queries, args.repeats, old), old is not None),
+        print(row(name, grid, measure(grid, queries, args.repeats, old, clock), old is not None),
               flush=True)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
