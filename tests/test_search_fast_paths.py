@@ -133,8 +133,7 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
                                      ws.mark, ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent,
-                                   ws.mark, ws.heap, ws.stamp())
+        got = jps_workspace_search(ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp())
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
 
@@ -163,8 +162,7 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
     free = np.argwhere(~occ)
     if len(free) == 0:
         return
-    ws = SearchWorkspace(pb.Grid(occ))
-    ws.heap = entry_heap(1)
+    ws = SearchWorkspace(pb.Grid(occ), heap_rows=1)
     ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
     for _ in range(6):
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
@@ -172,8 +170,7 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
                                      ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, 1.0)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent,
-                                   ws.mark, ws.heap, ws.stamp())
+        got = jps_workspace_search(ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp())
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20  # the stamps did wrap

@@ -1,4 +1,4 @@
-"""Jump Point Search on the 8-connected grid without corner cutting (numba).
+"""Jump Point Search with JPS+ jump tables, 8-connected, without corner cutting (numba).
 
 Harabor & Grastien, "Online graph pruning for pathfinding on grid maps", AAAI 2011,
 with pruning rules re-derived for moves without corner cutting (a diagonal step needs
@@ -16,6 +16,11 @@ diagonal jump stops at the goal or at a cell from which one of its two straight
 components reaches a jump point. Successors of a jump point reached in direction d are
 d's natural moves (d for a straight d; d and its two straight components for a
 diagonal d) plus the forced ones; the start expands all 8 directions.
+
+JPS+ (ICAPS 2014; Rabin, "JPS+: over 100x faster than A*", Game AI Pro 2, 2015): every
+jump is precomputed per cell and direction (``jump_table``), so a search makes table
+lookups only: a jump is one entry plus the goal tests, and the forced neighbours are
+read off the same row.
 """
 
 from __future__ import annotations
@@ -28,11 +33,20 @@ import numpy as np
 from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import DX, DY, octile, padded, trace_back
 from pathbench.kernels.polyline import tidy_polyline
+from pathbench.kernels.search_state import search_state, state_views
+
+# Direction index (as octile.DX/DY) of the step (dx, dy): _DIRECTION[3 * (dy + 1) + dx + 1].
+_DIRECTION = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
 
 
 @nb.njit(cache=True, inline="always")
 def _sign(v: int) -> int:
     return (v > 0) - (v < 0)
+
+
+@nb.njit(cache=True, inline="always")
+def _direction(dx: int, dy: int) -> int:
+    return _DIRECTION[3 * (dy + 1) + dx + 1]
 
 
 @nb.njit(cache=True, inline="always")
@@ -49,90 +63,130 @@ def _forced(blocked: np.ndarray, q: int, d: int, wp: int) -> bool:
 
 @nb.njit(cache=True)
 def jump_table(pad: np.ndarray) -> np.ndarray:
-    """Straight jump distances of a padded grid (``octile.padded``), int32, 4 x pad.size.
+    """Jump distances of a padded grid (``octile.padded``): int32, shape pad.shape + (8,),
+    entry [y, x, d] for free cell (x, y) and direction d (``octile.DX``/``DY``).
 
-    For free cell p and straight direction d: k > 0 if the k-th cell along d is the first
-    with a forced neighbour (a jump point if the goal is not nearer); -k <= 0 if the
-    (k + 1)-th cell is blocked first. One sweep per direction; a straight jump is then
-    one lookup plus the goal test (the idea of JPS+, Harabor & Grastien, ICAPS 2014).
+    Straight d (0-3): k > 0 if the k-th cell along d is the first with a forced
+    neighbour; diagonal d (4-7): k > 0 if the k-th cell along d is the first from which a
+    straight component of d has a jump point (k > 0 there). Both: -k <= 0 if the walk
+    stops first, after k free steps (the next step is blocked, or for a diagonal cuts a
+    corner). A jump point is then the k-th cell unless the goal comes first. Blocked
+    cells get 0. One sweep per direction, the cell ahead done before the cell behind;
+    the diagonal sweeps read the finished straight entries.
     """
-    wp = pad.shape[1]
+    hp, wp = pad.shape
     blocked = pad.reshape(-1)
     n = blocked.size
-    table = np.zeros((4, n), np.int32)
-    for d in range(4):
-        step = DY[d] * wp + DX[d]
-        t = table[d]
+    table = np.zeros((hp, wp, 8), np.int32)
+    t = table.reshape(n, 8)
+    for d in range(8):
+        dx, dy = DX[d], DY[d]
+        step = dy * wp + dx
+        dh, dv = 1 - dx, 2 - dy  # a diagonal's straight components (x first)
         for i in range(n):
             p = n - 1 - i if step > 0 else i  # the cell ahead of p is done first
             if blocked[p]:
                 continue
             q = p + step
-            if blocked[q]:
-                t[p] = 0
-            elif _forced(blocked, q, d, wp):
-                t[p] = 1
+            if blocked[q] or (d >= 4 and (blocked[p + dx] or blocked[p + dy * wp])):
+                t[p, d] = 0
+            elif (_forced(blocked, q, d, wp) if d < 4 else t[q, dh] > 0 or t[q, dv] > 0):
+                t[p, d] = 1
             else:
-                t[p] = t[q] + 1 if t[q] > 0 else t[q] - 1
+                t[p, d] = t[q, d] + 1 if t[q, d] > 0 else t[q, d] - 1
     return table
 
 
 @nb.njit(cache=True, inline="always")
-def _jump_straight(table: np.ndarray, p: int, x: int, y: int, d: int, wp: int, goal: int,
-                   gx: int, gy: int) -> int:
-    """Jump from padded cell p = (x, y) along straight direction d; the jump point, or -1
-    if none. (gx, gy) is the padded goal cell ``goal``."""
-    v = table[d, p]
+def _jump(t: np.ndarray, p: int, x: int, y: int, d: int, wp: int, goal: int, gx: int,
+          gy: int) -> int:
+    """The jump point from padded cell p = (x, y) in direction d, or -1 if none: the goal
+    when the jump passes it, else the table's jump point. A diagonal passes the goal when
+    the goal lies on it, or when the straight jump from the diagonal cell in the goal's row
+    or column reaches it: only that cell, min(|gx - x|, |gy - y|) steps on, can see it.
+    (gx, gy) is the padded goal cell ``goal``; ``t`` is the flat ``jump_table``."""
+    v = t[p, d]
     reach = v if v > 0 else -v
     dx, dy = DX[d], DY[d]
-    if dx != 0:
-        k = (gx - x) * dx
-        if gy == y and 0 < k <= reach:
+    if d < 4:
+        k = (gx - x) * dx + (gy - y) * dy
+        if (gy == y if dx != 0 else gx == x) and 0 < k <= reach:
             return goal
     else:
-        k = (gy - y) * dy
-        if gx == x and 0 < k <= reach:
-            return goal
+        kx, ky = (gx - x) * dx, (gy - y) * dy
+        m = min(kx, ky)
+        if 0 < m <= reach:
+            q = p + m * (dy * wp + dx)
+            if kx == ky:
+                return q  # the goal
+            s, rest = (2 - dy, ky - kx) if kx < ky else (1 - dx, kx - ky)
+            if abs(t[q, s]) >= rest:
+                return q
     if v > 0:
         return p + v * (dy * wp + dx)
     return -1
 
 
-@nb.njit(cache=True)
-def _jump_diagonal(blocked: np.ndarray, table: np.ndarray, p: int, x: int, y: int, dx: int,
-                   dy: int, wp: int, goal: int, gx: int, gy: int) -> int:
-    """Jump from padded cell p = (x, y) along the diagonal (dx, dy); the jump point, or -1
-    if none."""
-    dh = 1 - dx  # straight direction index of (dx, 0): 0 for +x, 2 for -x
-    dv = 2 - dy  # of (0, dy): 1 for +y, 3 for -y
-    while True:
-        if blocked[p + dx] or blocked[p + dy * wp] or blocked[p + dx + dy * wp]:
-            return -1
-        p += dx + dy * wp
-        x += dx
-        y += dy
-        if p == goal:
-            return p
-        if (_jump_straight(table, p, x, y, dh, wp, goal, gx, gy) >= 0
-                or _jump_straight(table, p, x, y, dv, wp, goal, gx, gy) >= 0):
-            return p
-
-
 @nb.njit(cache=True, inline="always")
-def _successor(blocked: np.ndarray, p: int, wp: int, px: int, py: int, ex: int,
-               ey: int) -> bool:
-    """Is direction (ex, ey) a successor of padded cell p, reached in direction (px, py)?"""
-    if px == 0 and py == 0:  # the start
-        return True
-    if px != 0 and py != 0:  # diagonal: its natural moves only
-        return (ex == px and ey == py) or (ex == px and ey == 0) or (ex == 0 and ey == py)
-    if px != 0:  # horizontal: straight on, or towards a side whose behind cell is blocked
-        if ey == 0:
-            return ex == px
-        return ex != -px and blocked[p - px + ey * wp]
-    if ex == 0:  # vertical
-        return ey == py
-    return ey != -py and blocked[p + ex - py * wp]
+def _successors(t: np.ndarray, p: int, px: int, py: int) -> int:
+    """Bit d set for each direction d to jump in from padded cell p, reached in direction
+    (px, py) ((0, 0) for the start). A straight arrival's cell behind is free, so its
+    behind-and-beside cell is blocked exactly when the free side cell's diagonal step
+    backwards is not allowed: the forced neighbours come from the row ``t[p]`` alone."""
+    if px == 0 and py == 0:
+        return 255
+    if px != 0 and py != 0:
+        return (1 << _direction(px, py)) | (1 << _direction(px, 0)) | (1 << _direction(0, py))
+    bits = 1 << _direction(px, py)
+    for side in (-1, 1):
+        sx, sy = (0, side) if px != 0 else (side, 0)
+        if t[p, _direction(sx, sy)] != 0 and t[p, _direction(sx - px, sy - py)] == 0:
+            bits |= (1 << _direction(sx, sy)) | (1 << _direction(sx + px, sy + py))
+    return bits
+
+
+@nb.njit(cache=True)
+def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
+            heap: np.ndarray, sx: int, sy: int, gx: int, gy: int, stamp: int) -> tuple[int, int]:
+    """A* over jump points from cell (sx, sy) to (gx, gy); ties on f go to the larger g.
+    Returns (the padded goal cell, or -1 if unreachable) and the number of jump points
+    expanded; the path is in ``parent``."""
+    wp = table.shape[1]
+    t = table.reshape(-1, 8)
+    closed = stamp + 1
+    start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
+    g[start] = 0.0
+    parent[start] = start
+    mark[start] = stamp
+    size = entry_push(heap, 0, int_key(octile(sx, sy, gx, gy)), ~int_key(0.0), start)
+    expansions = 0
+    while size > 0:
+        node, size = entry_pop(heap, size)
+        if mark[node] == closed:
+            continue
+        mark[node] = closed
+        expansions += 1
+        if node == goal:
+            return goal, expansions
+        x, y = node % wp, node // wp
+        bits = _successors(t, node, _sign(x - parent[node] % wp), _sign(y - parent[node] // wp))
+        while size + 8 > heap.shape[0]:  # room for this node's pushes
+            heap = entry_grow(heap)
+        for d in range(8):
+            if not (bits >> d) & 1:
+                continue
+            jp = _jump(t, node, x, y, d, wp, goal, gx + 1, gy + 1)
+            if jp < 0 or mark[jp] == closed:
+                continue
+            jx, jy = jp % wp, jp // wp
+            cand = g[node] + octile(x, y, jx, jy)
+            if mark[jp] != stamp or cand < g[jp]:
+                g[jp] = cand
+                parent[jp] = node
+                mark[jp] = stamp
+                size = entry_push(heap, size, int_key(cand + octile(jx - 1, jy - 1, gx, gy)),
+                                  ~int_key(cand), jp)
+    return -1, expansions
 
 
 @nb.njit(cache=True)
@@ -155,83 +209,54 @@ def _interpolate(jumps: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True)
+def _cells(parent: np.ndarray, goal: int, wp: int) -> np.ndarray:
+    """The map cells of the path that ends at padded cell ``goal``, every one."""
+    jumps = trace_back(parent, goal, wp)
+    jumps -= 1  # padded -> map cells
+    return _interpolate(jumps)
+
+
+@nb.njit(cache=True)
 def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.ndarray, int]:
-    """A* over jump points from cell (sx, sy) to (gx, gy); ties on f go to the larger g.
+    """Jump Point Search from cell (sx, sy) to (gx, gy) on occupancy ``occ``.
 
     Returns (every cell of the path, k x 2; empty if there is none) and the number of
-    jump points expanded. Allocates its arrays; planners reuse theirs (and the grid's
-    ``jump_table``) with ``jps_workspace_search``, which this calls.
+    jump points expanded. Allocates its arrays, the jump table too; planners reuse theirs
+    (``jps_workspace_path``).
     """
     pad = padded(occ)
     n = pad.size
-    return jps_workspace_search(pad, jump_table(pad), sx, sy, gx, gy, np.empty(n),
-                                np.empty(n, np.int32), np.zeros(n, np.int32),
-                                entry_heap(1024), 1)
+    return jps_workspace_search(jump_table(pad), search_state(n, 1024), sx, sy, gx, gy, 1)
 
 
 @nb.njit(cache=True)
-def jps_workspace_search(pad: np.ndarray, table: np.ndarray, sx: int, sy: int, gx: int, gy: int,
-                         g: np.ndarray, parent: np.ndarray, mark: np.ndarray, heap: np.ndarray,
-                         stamp: int) -> tuple[np.ndarray, int]:
-    """``jps_search`` on ``pad = octile.padded(occ)`` and ``table = jump_table(pad)``, in
-    caller-owned arrays of ``pad.size`` entries; ``g``, ``parent``, ``mark``, ``heap`` and
-    ``stamp`` work as in ``astar.astar_workspace_search``."""
-    wp = pad.shape[1]
-    blocked = pad.reshape(-1)
-    closed = stamp + 1
-    start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
-    g[start] = 0.0
-    parent[start] = start
-    mark[start] = stamp
-    size = entry_push(heap, 0, int_key(octile(sx, sy, gx, gy)), ~int_key(0.0), start)
-    expansions = 0
-    while size > 0:
-        node, size = entry_pop(heap, size)
-        if mark[node] == closed:
-            continue
-        mark[node] = closed
-        expansions += 1
-        if node == goal:
-            jumps = trace_back(parent, goal, wp)
-            jumps -= 1  # padded -> map cells
-            return _interpolate(jumps), expansions
-        x, y = node % wp, node // wp
-        px = _sign(x - parent[node] % wp)
-        py = _sign(y - parent[node] // wp)
-        while size + 8 > heap.shape[0]:  # room for this node's pushes
-            heap = entry_grow(heap)
-        for d in range(8):
-            ex, ey = DX[d], DY[d]
-            if not _successor(blocked, node, wp, px, py, ex, ey):
-                continue
-            if d >= 4:
-                jp = _jump_diagonal(blocked, table, node, x, y, ex, ey, wp, goal, gx + 1, gy + 1)
-            else:
-                jp = _jump_straight(table, node, x, y, d, wp, goal, gx + 1, gy + 1)
-            if jp < 0 or mark[jp] == closed:
-                continue
-            jx, jy = jp % wp, jp // wp
-            cand = g[node] + octile(x, y, jx, jy)
-            if mark[jp] != stamp or cand < g[jp]:
-                g[jp] = cand
-                parent[jp] = node
-                mark[jp] = stamp
-                size = entry_push(heap, size, int_key(cand + octile(jx - 1, jy - 1, gx, gy)),
-                                  ~int_key(cand), jp)
-    return np.empty((0, 2), np.int64), expansions
+def jps_workspace_search(table: np.ndarray, state: np.ndarray, sx: int, sy: int, gx: int,
+                         gy: int, stamp: int) -> tuple[np.ndarray, int]:
+    """``jps_search`` with ``table = jump_table(padded(occ))`` and the arrays of
+    ``state = search_state.search_state(table.shape[0] * table.shape[1], ...)``; ``stamp``
+    works as in ``astar.astar_workspace_search`` (``grid_search.StampedMarks``)."""
+    wp = table.shape[1]
+    g, parent, mark, _, heap = state_views(state, table.shape[0] * wp)
+    goal, expansions = _search(table, g, parent, mark, heap, sx, sy, gx, gy, stamp)
+    if goal < 0:
+        return np.empty((0, 2), np.int64), expansions
+    return _cells(parent, goal, wp), expansions
 
 
 @nb.njit(cache=True)
-def jps_workspace_path(pad: np.ndarray, table: np.ndarray, x0: float, y0: float, x1: float,
-                       y1: float, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-                       heap: np.ndarray, stamp: int) -> tuple[np.ndarray, int]:
+def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: float, x1: float,
+                       y1: float, stamp: int) -> tuple[int, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
-    returned as the world polyline the planner reports (start, every cell centre, goal,
-    repeats dropped: ``polyline.tidy_polyline``); 0 x 2 if there is no path. One compiled
-    call, as ``astar.astar_workspace_path``."""
-    cells, expansions = jps_workspace_search(pad, table, math.floor(x0), math.floor(y0),
-                                             math.floor(x1), math.floor(y1), g, parent, mark,
-                                             heap, stamp)
-    if cells.shape[0] == 0:
-        return np.empty((0, 2)), expansions
-    return tidy_polyline(cells, 0.5, x0, y0, x1, y1), expansions
+    the path left as the world polyline the planner reports (start, every cell centre,
+    goal, repeats dropped: ``polyline.tidy_polyline``) in the first k rows of the state's
+    ``path``. Returns (k, 0 if there is no path; the jump points expanded): two ints,
+    so the call boxes no array."""
+    wp = table.shape[1]
+    g, parent, mark, out, heap = state_views(state, table.shape[0] * wp)
+    goal, expansions = _search(table, g, parent, mark, heap, math.floor(x0), math.floor(y0),
+                               math.floor(x1), math.floor(y1), stamp)
+    if goal < 0:
+        return 0, expansions
+    path = tidy_polyline(_cells(parent, goal, wp), 0.5, x0, y0, x1, y1)
+    out[:path.shape[0]] = path
+    return path.shape[0], expansions

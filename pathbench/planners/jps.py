@@ -16,15 +16,15 @@ class JumpPointSearch(Planner):
     """Jump Point Search (Harabor & Grastien 2011) for moves without corner cutting.
 
     Same optimal lengths as A*. The path lists every cell between the jump points, so it
-    follows grid moves; ``expansions`` counts the jump points expanded.
+    follows grid moves; ``expansions`` counts the jump points expanded. Jumps are read from
+    the grid's JPS+ table (``SearchWorkspace.jumps``, built on the first query of a grid).
     """
 
     def _plan(self, grid: Grid, start: np.ndarray, goal: np.ndarray,
               rng: np.random.Generator | None) -> PlanResult:
         ws = workspace(grid)
         (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
-        path, expansions = jps_workspace_path(ws.padded, ws.jumps(), x0, y0, x1, y1, ws.g,
-                                              ws.parent, ws.mark, ws.heap, ws.stamp())
-        if len(path) == 0:
-            return PlanResult.failure(expansions=int(expansions))
-        return PlanResult(True, path, expansions=int(expansions))
+        k, expansions = jps_workspace_path(ws.jumps(), ws.state, x0, y0, x1, y1, ws.stamp())
+        if k == 0:
+            return PlanResult.failure(expansions=expansions)
+        return PlanResult(True, ws.path[:k].copy(), expansions=expansions)
