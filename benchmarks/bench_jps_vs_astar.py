@@ -1,6 +1,7 @@
 """A* and JPS on the shared MovingAI maps and a 1024^2 map: A*'s expansions per second, JPS
-against A* (kernels and the public plan()), and optionally both kernels of an earlier git
-revision, all measured side by side in one process.
+against A* (kernels, the compiled calls plan() makes, and the public plan()), the JPS+ jump
+table's build time and size, and optionally both kernels of an earlier git revision, all
+measured side by side in one process.
 
 On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
@@ -10,11 +11,19 @@ off; a contender's time on a query is the median of its rounds. The table shows 
 over the queries.
 
     kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
-                    per-grid workspace plan() reuses (SearchWorkspace)
+                    per-grid workspace plan() reuses (SearchWorkspace); both return the
+                    path's cells as a new array
+    call            astar_workspace_path / jps_workspace_path, the compiled call each
+                    plan() makes: search and world polyline (A* returns it as a new
+                    array, JPS leaves it in the workspace and returns two ints)
     plan()          pb.make("astar" / "jps").plan(grid, start, goal): query checks, search,
                     path building, validation and length
-    before          (with --before REV) the two kernels as of REV, loaded from git, in
-                    arrays of their own; they must give the same cells and expansions
+    before          (with --before REV, REV b185153 or later: the workspace-heap arguments)
+                    the two search kernels as of REV, loaded from git, in arrays of their
+                    own and, for JPS, REV's own jump table; they must give the same cells
+                    and expansions
+    table           jps.jump_table, built once per grid (median of 3 builds), and its size
+                    per padded cell
 
 "A* M exp/s" is A*'s expanded nodes (closed-list insertions; the count the kernel returns)
 divided by the kernel's median time, per query, then the median over queries; "total"
@@ -24,7 +33,7 @@ checked against A*'s length (1e-9).
 ``den520d-x4`` is den520d with every cell a 4 x 4 block (1028 x 1024): each query of the
 den520d file, start in the top-left cell of its block and goal in the bottom-right one.
 
-    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before c9ed1c3]
+    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before b185153]
         [--scenarios 20] [--repeats 7]
 """
 
@@ -48,8 +57,9 @@ from types import ModuleType
 import numpy as np
 
 import pathbench as pb
-from pathbench.kernels.astar import astar_workspace_search
-from pathbench.kernels.jps import jps_workspace_search, jump_table
+from pathbench.kernels.astar import astar_workspace_path, astar_workspace_search
+from pathbench.kernels.heap import entry_heap
+from pathbench.kernels.jps import jps_workspace_path, jps_workspace_search, jump_table
 from pathbench.planners.grid_search import SearchWorkspace
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -107,8 +117,12 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
             ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent, ws.mark, ws.heap,
-            ws.stamp()),
+            ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp()),
+        "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
+            ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
+            ws.heap, ws.stamp()),
+        "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
+            ws.jumps(), ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, ws.stamp()),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
                                                           (gx + 0.5, gy + 0.5)),
         "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),
@@ -117,17 +131,19 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
     if old is not None:
         old_astar, old_jps = old
         n = ws.padded.size
-        g, parent, mark = np.empty(n), np.empty(n, np.int64), np.zeros(n, np.int64)
         stamp = [-1]
 
         def next_stamp() -> int:
             stamp[0] += 2
             return stamp[0]
 
+        table = old_jps.jump_table(ws.padded)
+        g, parent, mark, heap = (np.empty(n), np.empty(n, np.int32), np.zeros(n, np.int32),
+                                 entry_heap(n + 8))
         out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
-            ws.padded, sx, sy, gx, gy, 1.0, g, parent, mark, next_stamp())
+            ws.moves, sx, sy, gx, gy, 1.0, g, parent, mark, heap, next_stamp())
         out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, next_stamp())
+            ws.padded, table, sx, sy, gx, gy, g, parent, mark, heap, next_stamp())
     return out
 
 
@@ -145,6 +161,9 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         assert abs(length(a[0]) - length(j[0])) < 1e-9, q
         assert abs(results["astar plan()"].length - length(a[0])) < 1e-9, q
         assert abs(results["jps plan()"].length - length(a[0])) < 1e-9, q
+        k, jps_expansions = results["JPS call"]
+        assert np.array_equal(ws.path[:k], results["jps plan()"].path), q
+        assert jps_expansions == j[1] == results["jps plan()"].expansions, q
         for name in ("A*", "JPS"):
             if f"{name} kernel before" in results:
                 new, was = results[f"{name} kernel"], results[f"{name} kernel before"]
@@ -166,9 +185,10 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
     table_s = []
     for _ in range(3):
         t0 = time.perf_counter()
-        jump_table(ws.padded)
+        table = jump_table(ws.padded)
         table_s.append(time.perf_counter() - t0)
-    return {"times": times, "expansions": expansions, "table": statistics.median(table_s)}
+    return {"times": times, "expansions": expansions, "table": statistics.median(table_s),
+            "table_bytes": table.nbytes / ws.padded.size}
 
 
 def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
@@ -178,14 +198,17 @@ def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
     rate = statistics.median(e / t["A* kernel"]) / 1e6
     total = e.sum() / t["A* kernel"].sum() / 1e6
     cells = [f"{name} ({grid.width}x{grid.height})", f"{len(e)}", f"{statistics.median(e):.0f}",
-             f"{1e3 * med['A* kernel']:.3f}", f"{rate:.1f} / {total:.1f}"]
+             f"{1e3 * med['A* kernel']:.4f}", f"{rate:.1f} / {total:.1f}"]
     if old:
         b = t["A* kernel before"]
         cells.append(f"{statistics.median(e / b) / 1e6:.1f} / {e.sum() / b.sum() / 1e6:.1f}")
-        cells.append(f"{1e3 * med['JPS kernel before']:.3f}")
-    cells += [f"{1e3 * med['JPS kernel']:.3f}", f"{med['A* kernel'] / med['JPS kernel']:.1f}",
-              f"{1e3 * med['astar plan()']:.3f}", f"{1e3 * med['jps plan()']:.3f}",
-              f"{med['astar plan()'] / med['jps plan()']:.1f}", f"{1e3 * m['table']:.2f}"]
+        cells.append(f"{1e3 * med['JPS kernel before']:.4f}")
+    for a, j in (("A* kernel", "JPS kernel"), ("A* call", "JPS call"),
+                 ("astar plan()", "jps plan()")):
+        if a != "A* kernel":
+            cells.append(f"{1e3 * med[a]:.4f}")
+        cells += [f"{1e3 * med[j]:.4f}", f"{med[a] / med[j]:.1f}"]
+    cells += [f"{1e3 * m['table']:.2f}", f"{m['table_bytes']:.0f}"]
     return "| " + " | ".join(cells) + " |"
 
 
@@ -204,8 +227,9 @@ def main() -> None:
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
         head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
-    head += ["JPS kernel ms", "JPS kernel speed-up over A*", "astar plan() ms",
-             "jps plan() ms", "jps plan() speed-up", "jump table ms (once per grid)"]
+    head += ["JPS kernel ms", "JPS kernel speed-up over A*", "A* call ms", "JPS call ms",
+             "JPS call speed-up", "astar plan() ms", "jps plan() ms", "jps plan() speed-up",
+             "jump table ms (once per grid)", "jump table bytes per cell"]
     print("| " + " | ".join(head) + " |")
     print("|---|" + "---:|" * (len(head) - 1))
     for name in args.maps:

@@ -31,12 +31,14 @@ import numba as nb
 import numpy as np
 
 from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
-from pathbench.kernels.octile import DX, DY, octile, padded, trace_back
-from pathbench.kernels.polyline import tidy_polyline
+from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
+from pathbench.kernels.polyline import REPEAT_TOLERANCE
 from pathbench.kernels.search_state import search_state, state_views
 
 # Direction index (as octile.DX/DY) of the step (dx, dy): _DIRECTION[3 * (dy + 1) + dx + 1].
 _DIRECTION = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
+# The lowest set bit of a byte, for looping over a successor mask's directions in order.
+_LOWEST_BIT = np.array([0] + [(b & -b).bit_length() - 1 for b in range(1, 256)], np.int64)
 
 
 @nb.njit(cache=True, inline="always")
@@ -98,41 +100,36 @@ def jump_table(pad: np.ndarray) -> np.ndarray:
 
 
 @nb.njit(cache=True, inline="always")
-def _jump(t: np.ndarray, p: int, x: int, y: int, d: int, wp: int, goal: int, gx: int,
-          gy: int) -> int:
-    """The jump point from padded cell p = (x, y) in direction d, or -1 if none: the goal
-    when the jump passes it, else the table's jump point. A diagonal passes the goal when
-    the goal lies on it, or when the straight jump from the diagonal cell in the goal's row
-    or column reaches it: only that cell, min(|gx - x|, |gy - y|) steps on, can see it.
-    (gx, gy) is the padded goal cell ``goal``; ``t`` is the flat ``jump_table``."""
-    v = t[p, d]
-    reach = v if v > 0 else -v
+def _jump(table: np.ndarray, x: int, y: int, d: int, gx: int, gy: int) -> int:
+    """Steps from padded cell (x, y) in direction d to its jump point, 0 if none: to the
+    goal (gx, gy) when the jump passes it, else to the table's jump point. A diagonal
+    passes the goal when the goal lies on it, or when the straight jump from the diagonal
+    cell in the goal's row or column reaches it: only that cell, min(|gx - x|, |gy - y|)
+    steps on, can see it. Selects instead of branches (the tests are unpredictable)."""
+    v = table[y, x, d]
+    reach = abs(v)
     dx, dy = DX[d], DY[d]
+    ex, ey = gx - x, gy - y
     if d < 4:
-        k = (gx - x) * dx + (gy - y) * dy
-        if (gy == y if dx != 0 else gx == x) and 0 < k <= reach:
-            return goal
-    else:
-        kx, ky = (gx - x) * dx, (gy - y) * dy
-        m = min(kx, ky)
-        if 0 < m <= reach:
-            q = p + m * (dy * wp + dx)
-            if kx == ky:
-                return q  # the goal
-            s, rest = (2 - dy, ky - kx) if kx < ky else (1 - dx, kx - ky)
-            if abs(t[q, s]) >= rest:
-                return q
-    if v > 0:
-        return p + v * (dy * wp + dx)
-    return -1
+        along = ex * dx + ey * dy
+        hit = (ex * dy - ey * dx == 0) & (along > 0) & (along <= reach)
+        return along if hit else max(v, 0)
+    kx, ky = ex * dx, ey * dy
+    m = min(kx, ky)
+    seen = (m > 0) & (m <= reach)
+    k = m if seen else 0  # the diagonal cell in the goal's row or column; else (x, y)
+    s = 2 - dy if kx < ky else 1 - dx  # the straight direction from there to the goal
+    hit = seen & ((kx == ky) | (abs(table[y + k * dy, x + k * dx, s]) >= abs(ky - kx)))
+    return m if hit else max(v, 0)
 
 
 @nb.njit(cache=True, inline="always")
-def _successors(t: np.ndarray, p: int, px: int, py: int) -> int:
-    """Bit d set for each direction d to jump in from padded cell p, reached in direction
-    (px, py) ((0, 0) for the start). A straight arrival's cell behind is free, so its
-    behind-and-beside cell is blocked exactly when the free side cell's diagonal step
-    backwards is not allowed: the forced neighbours come from the row ``t[p]`` alone."""
+def _successors(row: np.ndarray, px: int, py: int) -> int:
+    """Bit d set for each direction d to jump in from a cell whose ``jump_table`` entries
+    are ``row``, reached in direction (px, py) ((0, 0) for the start). A straight
+    arrival's cell behind is free, so its behind-and-beside cell is blocked exactly when
+    the free side cell's diagonal step backwards is not allowed: the forced neighbours
+    come from the cell's own entries."""
     if px == 0 and py == 0:
         return 255
     if px != 0 and py != 0:
@@ -140,7 +137,7 @@ def _successors(t: np.ndarray, p: int, px: int, py: int) -> int:
     bits = 1 << _direction(px, py)
     for side in (-1, 1):
         sx, sy = (0, side) if px != 0 else (side, 0)
-        if t[p, _direction(sx, sy)] != 0 and t[p, _direction(sx - px, sy - py)] == 0:
+        if row[_direction(sx, sy)] != 0 and row[_direction(sx - px, sy - py)] == 0:
             bits |= (1 << _direction(sx, sy)) | (1 << _direction(sx + px, sy + py))
     return bits
 
@@ -152,7 +149,6 @@ def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarr
     Returns (the padded goal cell, or -1 if unreachable) and the number of jump points
     expanded; the path is in ``parent``."""
     wp = table.shape[1]
-    t = table.reshape(-1, 8)
     closed = stamp + 1
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
     g[start] = 0.0
@@ -169,23 +165,24 @@ def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarr
         if node == goal:
             return goal, expansions
         x, y = node % wp, node // wp
-        bits = _successors(t, node, _sign(x - parent[node] % wp), _sign(y - parent[node] // wp))
+        bits = _successors(table[y, x], _sign(x - parent[node] % wp),
+                           _sign(y - parent[node] // wp))
         while size + 8 > heap.shape[0]:  # room for this node's pushes
             heap = entry_grow(heap)
-        for d in range(8):
-            if not (bits >> d) & 1:
+        while bits:
+            d = _LOWEST_BIT[bits]
+            bits &= bits - 1
+            k = _jump(table, x, y, d, gx + 1, gy + 1)
+            jp = node + k * (DY[d] * wp + DX[d])
+            if k == 0 or mark[jp] == closed:
                 continue
-            jp = _jump(t, node, x, y, d, wp, goal, gx + 1, gy + 1)
-            if jp < 0 or mark[jp] == closed:
-                continue
-            jx, jy = jp % wp, jp // wp
-            cand = g[node] + octile(x, y, jx, jy)
+            cand = g[node] + k * COST[d]  # = octile(node, jp) to the last bit
             if mark[jp] != stamp or cand < g[jp]:
                 g[jp] = cand
                 parent[jp] = node
                 mark[jp] = stamp
-                size = entry_push(heap, size, int_key(cand + octile(jx - 1, jy - 1, gx, gy)),
-                                  ~int_key(cand), jp)
+                h = octile(x + k * DX[d], y + k * DY[d], gx + 1, gy + 1)
+                size = entry_push(heap, size, int_key(cand + h), ~int_key(cand), jp)
     return -1, expansions
 
 
@@ -244,6 +241,48 @@ def jps_workspace_search(table: np.ndarray, state: np.ndarray, sx: int, sy: int,
 
 
 @nb.njit(cache=True)
+def _write_path(parent: np.ndarray, goal: int, wp: int, x0: float, y0: float, x1: float,
+                y1: float, out: np.ndarray) -> int:
+    """``tidy_polyline(cells, 0.5, x0, y0, x1, y1)`` of the path's cells written straight
+    into ``out`` (no array made); returns its number of rows. Consecutive cells differ by
+    one, so only the start cell's centre (against the start) and the goal (against the
+    goal cell's centre) can be repeats."""
+    m = 1  # cells on the path
+    node = goal
+    while parent[node] != node:
+        prev = parent[node]
+        m += max(abs(node % wp - prev % wp), abs(node // wp - prev // wp))
+        node = prev
+    first = (abs(node % wp - 0.5 - x0) > REPEAT_TOLERANCE
+             or abs(node // wp - 0.5 - y0) > REPEAT_TOLERANCE)
+    last = (abs(x1 - (goal % wp - 0.5)) > REPEAT_TOLERANCE
+            or abs(y1 - (goal // wp - 0.5)) > REPEAT_TOLERANCE)
+    o = 1 if first else 0  # row of cell i: o + i
+    out[0, 0], out[0, 1] = x0, y0
+    if last:
+        out[o + m, 0], out[o + m, 1] = x1, y1
+    i = m - 1
+    node = goal
+    while parent[node] != node:
+        prev = parent[node]
+        x, y = node % wp, node // wp
+        dx, dy = _sign(prev % wp - x), _sign(prev // wp - y)
+        while x != prev % wp or y != prev // wp:
+            out[o + i, 0], out[o + i, 1] = x - 0.5, y - 0.5  # padded -> map centre
+            x += dx
+            y += dy
+            i -= 1
+        node = prev
+    if first:
+        out[1, 0], out[1, 1] = node % wp - 0.5, node // wp - 0.5
+    k = o + m + (1 if last else 0)
+    if k == 1:
+        out[1, 0], out[1, 1] = x0, y0
+        k = 2
+    return k
+
+
+@nb.njit(cache=True)
 def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: float, x1: float,
                        y1: float, stamp: int) -> tuple[int, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
@@ -257,6 +296,4 @@ def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: floa
                                math.floor(x1), math.floor(y1), stamp)
     if goal < 0:
         return 0, expansions
-    path = tidy_polyline(_cells(parent, goal, wp), 0.5, x0, y0, x1, y1)
-    out[:path.shape[0]] = path
-    return path.shape[0], expansions
+    return _write_path(parent, goal, wp, x0, y0, x1, y1, out), expansions

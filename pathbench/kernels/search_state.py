@@ -20,7 +20,7 @@ def search_state(n: int, heap_rows: int) -> np.ndarray:
     return np.zeros(2 * n + 2 * (n + 2) + 3 * heap_rows, np.int64)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def state_views(state: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                      np.ndarray, np.ndarray]:
     """``g`` (float64, n), ``parent`` and ``mark`` (int32, n), ``path`` (float64, n + 2 rows
