@@ -5,10 +5,12 @@ measured side by side in one process.
 
 On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
-length. Every query runs ``--repeats`` rounds; a round times each contender once, in an
-order shuffled per round (seeded), with ``time.perf_counter`` and the garbage collector
-off; a contender's time on a query is the median of its rounds. The table shows medians
-over the queries.
+length. Every query runs ``--repeats`` rounds; a round times each contender once (``--batch``
+calls in a row, the time divided by them), in an order shuffled per round (seeded), with
+``time.perf_counter_ns`` (``--clock wall``) or this thread's CPU time (``--clock cpu``,
+``time.thread_time_ns``: other processes' time on a loaded machine left out) and the
+garbage collector off; a contender's time on a query is the median of its rounds. The
+table shows medians over the queries.
 
     kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
                     per-grid workspace plan() reuses (SearchWorkspace); both return the
@@ -22,8 +24,8 @@ over the queries.
                     the two search kernels as of REV, loaded from git, in arrays of their
                     own and, for JPS, REV's own jump table; they must give the same cells
                     and expansions
-    table           jps.jump_table, built once per grid (median of 3 builds), and its size
-                    per padded cell
+    table           jps.jump_table, built once per grid (median of 4 builds, the first
+                    on first use in the workspace), and its size per padded cell
 
 "A* M exp/s" is A*'s expanded nodes (closed-list insertions; the count the kernel returns)
 divided by the kernel's median time, per query, then the median over queries; "total"
@@ -34,7 +36,7 @@ checked against A*'s length (1e-9).
 den520d file, start in the top-left cell of its block and goal in the bottom-right one.
 
     NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before b185153]
-        [--scenarios 20] [--repeats 7]
+        [--scenarios 20] [--repeats 7] [--clock cpu --batch 10] [--maps arena den520d]
 """
 
 from __future__ import annotations
@@ -117,12 +119,12 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
             ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
-            ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp()),
+            ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp()),
         "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
             ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
             ws.heap, ws.stamp()),
         "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
-            ws.jumps(), ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, ws.stamp()),
+            ws.jumps, ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, ws.stamp()),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
                                                           (gx + 0.5, gy + 0.5)),
         "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),
@@ -147,10 +149,13 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
     return out
 
 
-def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None) -> dict:
+def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None,
+            clock: Callable[[], int], batch: int) -> dict:
     """Per contender, the median seconds per query; A*'s expansions; checks the paths."""
     ws = SearchWorkspace(grid)
-    ws.jumps()
+    t0 = clock()
+    table = ws.jumps  # built here, on first use
+    table_s = [clock() - t0]
     calls = contenders(grid, ws, old)
     order = random.Random(0)
     times: dict[str, list[float]] = {k: [] for k in calls}
@@ -175,19 +180,20 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         try:
             for _ in range(repeats):
                 for k in order.sample(list(calls), len(calls)):
-                    t0 = time.perf_counter()
-                    calls[k](*q)
-                    rounds[k].append(time.perf_counter() - t0)
+                    call = calls[k]
+                    t0 = clock()
+                    for _ in range(batch):
+                        call(*q)
+                    rounds[k].append((clock() - t0) / batch / 1e9)
         finally:
             gc.enable()
         for k in calls:
             times[k].append(statistics.median(rounds[k]))
-    table_s = []
     for _ in range(3):
-        t0 = time.perf_counter()
-        table = jump_table(ws.padded)
-        table_s.append(time.perf_counter() - t0)
-    return {"times": times, "expansions": expansions, "table": statistics.median(table_s),
+        t0 = clock()
+        jump_table(ws.padded)
+        table_s.append(clock() - t0)
+    return {"times": times, "expansions": expansions, "table": statistics.median(table_s) / 1e9,
             "table_bytes": table.nbytes / ws.padded.size}
 
 
@@ -219,11 +225,16 @@ def main() -> None:
     ap.add_argument("--scenarios", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                    help="time.perf_counter_ns, or this thread's CPU time (thread_time_ns)")
+    ap.add_argument("--batch", type=int, default=1, help="calls per timed sample")
     args = ap.parse_args()
+    clock = time.perf_counter_ns if args.clock == "wall" else time.thread_time_ns
     old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
         if args.before else None
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
-          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds")
+          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds "
+          f"of {args.batch} call(s), {args.clock} clock")
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
         head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
@@ -234,8 +245,8 @@ def main() -> None:
     print("|---|" + "---:|" * (len(head) - 1))
     for name in args.maps:
         grid, queries = load_case(name, args.scenarios)
-        print(row(name, grid, measure(grid, queries, args.repeats, old), old is not None),
-              flush=True)
+        m = measure(grid, queries, args.repeats, old, clock, args.batch)
+        print(row(name, grid, m, old is not None), flush=True)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
 

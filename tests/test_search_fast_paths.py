@@ -133,7 +133,7 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
                                      ws.mark, ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp())
+        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
 
@@ -170,7 +170,7 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
                                      ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, 1.0)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps(), ws.state, sx, sy, gx, gy, ws.stamp())
+        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20  # the stamps did wrap

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Callable
+from functools import cached_property
 from typing import TypeVar
 
 import numpy as np
@@ -64,7 +65,7 @@ class SearchWorkspace(StampedMarks):
     ``path``, room for one path's points (where ``jps`` leaves its result); ``heap``, the
     open list's storage (``heap.entry_heap``), by default room for one entry per padded
     cell (a search that fills it continues in its own larger copy); only the part a search
-    uses is ever touched. JPS reads ``jumps()``, the grid's JPS+ jump table, made on
+    uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table, made on
     first use. Holds a reference to its grid, so a workspace is never matched to another
     grid that reuses the id of a dead one.
     """
@@ -77,13 +78,11 @@ class SearchWorkspace(StampedMarks):
         self.state = search_state(n, n + 8 if heap_rows is None else heap_rows)
         self.g, self.parent, mark, self.path, self.heap = state_views(self.state, n)
         super().__init__(mark)
-        self._jumps: np.ndarray | None = None
 
+    @cached_property
     def jumps(self) -> np.ndarray:
-        """``jps.jump_table(self.padded)``, computed once per workspace."""
-        if self._jumps is None:
-            self._jumps = jump_table(self.padded)
-        return self._jumps
+        """``jps.jump_table(self.padded)``, computed on first use (then a plain attribute)."""
+        return jump_table(self.padded)
 
 
 _local = threading.local()
