@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import pathbench as pb
-from tests.brute_force import legal_move, octile_distance
+from tests.brute_force import legal_move, octile_distance, octile_distances
+from tests.grid_strategies import tricky_grids
 
 EXACT_PLANNERS = ["astar", "dijkstra", "bidirectional_astar", "jps"]
 SQRT2 = math.sqrt(2.0)
@@ -78,6 +79,32 @@ def test_matches_brute_force(name: str, query: tuple[np.ndarray, np.ndarray, np.
         assert legal_move(occ, a, b), f"illegal grid move {a} -> {b}"
     again = planner.plan(grid, start, goal, rng=1)
     assert np.array_equal(again.path, result.path) and again.expansions == result.expansions
+
+
+@settings(max_examples=120, deadline=None)
+@given(occ=tricky_grids(), data=st.data())
+def test_jps_matches_astar_and_brute_force_on_gaps_and_squeezes(occ: np.ndarray,
+                                                               data: st.DataObject) -> None:
+    """jps and astar from one start cell to every free cell, on grids with walls, one-cell
+    gaps and diagonal squeezes: the brute-force length (1e-9), or no path for both, and
+    legal moves only."""
+    free = [(x, y) for y in range(occ.shape[0]) for x in range(occ.shape[1]) if not occ[y, x]]
+    if not free:
+        return
+    source = data.draw(st.sampled_from(free))
+    dist = octile_distances(occ, source)
+    grid = pb.Grid(occ, id="tricky")
+    jps, astar = pb.make("jps"), pb.make("astar")
+    start = pb.Grid.centre(source)
+    for cell in free:
+        goal = pb.Grid.centre(cell)
+        j, a = jps.plan(grid, start, goal), astar.plan(grid, start, goal)
+        assert j.success == a.success == (cell in dist), cell
+        if not j.success:
+            continue
+        assert abs(j.length - dist[cell]) <= 1e-9 and abs(j.length - a.length) <= 1e-9, cell
+        cells = grid_cells(j.path, start, goal)
+        assert all(legal_move(occ, p, q) for p, q in zip(cells[:-1], cells[1:], strict=True))
 
 
 @pytest.mark.parametrize("name", EXACT_PLANNERS)

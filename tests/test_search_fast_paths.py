@@ -1,7 +1,8 @@
 """The fast paths of the grid searches give the results of the plain ones they replaced:
 the hole-sift heap (float and integer keys) pops like the swapping heap, the reused
-workspace searches like fresh arrays, and the compiled polyline helpers equal the numpy
-expressions bit for bit."""
+workspace searches like fresh arrays, the JPS+ jump table holds the cell-by-cell walks it
+replaces, jps's path left in the workspace is the tidy polyline of its cells, and the
+compiled polyline helpers equal the numpy expressions bit for bit."""
 
 from __future__ import annotations
 
@@ -24,10 +25,12 @@ from pathbench.kernels.heap import (
     heap_push,
     int_key,
 )
-from pathbench.kernels.jps import jps_search, jps_workspace_search
+from pathbench.kernels.jps import jps_search, jps_workspace_path, jps_workspace_search, jump_table
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
 from pathbench.planners.grid_search import SearchWorkspace
+from tests.brute_force import is_free, legal_move
+from tests.grid_strategies import tricky_grids
 
 
 def swap_heap_order(ops: list[tuple[float, float, int] | None]) -> list[int]:
@@ -174,6 +177,63 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20  # the stamps did wrap
+
+
+def walked_jump(occ: np.ndarray, x: int, y: int, d: int) -> int:
+    """``jump_table``'s entry for map cell (x, y) and direction d, by walking cell by cell
+    (the scan the table replaces): k > 0 at the first cell with a forced neighbour
+    (straight d) or whose straight components have a jump point (diagonal d), else -k
+    after the k legal steps there are."""
+    dx, dy = int(DX[d]), int(DY[d])
+    k = 0
+    while legal_move(occ, (x + k * dx, y + k * dy), (x + (k + 1) * dx, y + (k + 1) * dy)):
+        k += 1
+        cx, cy = x + k * dx, y + k * dy
+        if d < 4:  # a free side cell whose cell behind-and-beside is blocked
+            sides = [(dy, dx), (-dy, -dx)]
+            stop = any(is_free(occ, (cx + sx, cy + sy))
+                       and not is_free(occ, (cx - dx + sx, cy - dy + sy)) for sx, sy in sides)
+        else:
+            stop = any(walked_jump(occ, cx, cy, s) > 0 for s in (1 - dx, 2 - dy))
+        if stop:
+            return k
+    return -k
+
+
+@settings(max_examples=150, deadline=None)
+@given(tricky_grids(max_side=10))
+def test_jump_table_holds_the_walks(occ: np.ndarray) -> None:
+    table = jump_table(padded(occ))
+    h, w = occ.shape
+    assert table.shape == (h + 2, w + 2, 8)
+    for y in range(h + 2):
+        for x in range(w + 2):
+            for d in range(8):
+                inside = 0 < y <= h and 0 < x <= w and not occ[y - 1, x - 1]
+                want = walked_jump(occ, x - 1, y - 1, d) if inside else 0
+                assert table[y, x, d] == want, (x - 1, y - 1, d)
+
+
+offsets = st.sampled_from([0.0, 0.25, 0.5, 0.999])
+
+
+@settings(max_examples=100, deadline=None)
+@given(tricky_grids(), st.data())
+def test_jps_path_is_the_tidy_polyline_of_its_cells(occ: np.ndarray, data) -> None:
+    """What jps_workspace_path leaves in the workspace (and plan() copies) is
+    ``tidy_polyline`` of jps_search's cells, bit for bit; start == goal too."""
+    free = np.argwhere(~occ)
+    if len(free) == 0:
+        return
+    ws = SearchWorkspace(pb.Grid(occ))
+    for _ in range(6):
+        (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
+        x0, y0 = sx + data.draw(offsets), sy + data.draw(offsets)
+        x1, y1 = gx + data.draw(offsets), gy + data.draw(offsets)
+        k, expansions = jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1, ws.stamp())
+        cells, want_expansions = jps_search(occ, sx, sy, gx, gy)
+        want = tidy_polyline(cells, 0.5, x0, y0, x1, y1) if len(cells) else np.empty((0, 2))
+        assert np.array_equal(ws.path[:k], want) and expansions == want_expansions
 
 
 def numpy_tidy(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
