@@ -16,7 +16,11 @@ What is timed (time.perf_counter, garbage collector off during each scenario):
                            query checks, path building, validation and length
   astar / jps kernel       the numba search plan() runs, on cell indices, in the per-grid
                            workspace plan() reuses (astar_workspace_search on the grid's
-                           move masks, jps_workspace_search)
+                           move masks, jps_workspace_search on its JPS+ jump table); both
+                           return the path's cells as a new array
+  astar / jps call         the compiled call plan() makes (astar_workspace_path /
+                           jps_workspace_path: search and world polyline; jps leaves the
+                           polyline in the workspace and returns two ints)
   astar_search             the allocating kernel API (fresh padded grid and arrays per call)
   python-pathfinding       AStarFinder.find_path (octile heuristic, diagonal only when
                            both side cells are free); the node grid is built once per
@@ -57,8 +61,8 @@ from pathfinding.core.heuristic import octile as pf_octile
 from pathfinding.finder.a_star import AStarFinder
 
 import pathbench as pb
-from pathbench.kernels.astar import astar_search, astar_workspace_search
-from pathbench.kernels.jps import jps_workspace_search
+from pathbench.kernels.astar import astar_search, astar_workspace_path, astar_workspace_search
+from pathbench.kernels.jps import jps_workspace_path, jps_workspace_search
 from pathbench.planners.grid_search import SearchWorkspace
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "movingai"
@@ -138,6 +142,20 @@ class PathbenchKernel(Contender):
         return result[0]
 
 
+class PathbenchCall(PathbenchKernel):
+    """The compiled call of plan(), ``search(grid, ws, x0, y0, x1, y1)`` on the cell centres;
+    returns (the world polyline, or the number of its rows left in ``ws.path``;
+    expansions)."""
+
+    def prepare(self, sc: pb.Scenario) -> Call:
+        (x0, y0), (x1, y1) = sc.start.tolist(), sc.goal.tolist()
+        return lambda: self.search(self.grid, self.ws, x0, y0, x1, y1)
+
+    def cells(self, result: tuple[np.ndarray | int, int]) -> np.ndarray:
+        path = result[0] if isinstance(result[0], np.ndarray) else self.ws.path[:result[0]]
+        return path - 0.5  # start and goal are cell centres: the path is cell centres
+
+
 class PythonPathfinding(Contender):
     """python-pathfinding's A*, diagonal moves only past free side cells, octile heuristic."""
 
@@ -194,8 +212,18 @@ def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
 
 def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                gy: int) -> tuple[np.ndarray, int]:
-    return jps_workspace_search(ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent, ws.mark,
+    return jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
+
+
+def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
+               y1: float) -> tuple[np.ndarray, int]:
+    return astar_workspace_path(ws.moves, x0, y0, x1, y1, 1.0, ws.g, ws.parent, ws.mark,
                                 ws.heap, ws.stamp())
+
+
+def jps_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
+             y1: float) -> tuple[int, int]:
+    return jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1, ws.stamp())
 
 
 def astar_fresh(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
@@ -207,9 +235,11 @@ def contenders(grid: pb.Grid) -> list[Contender]:
     return [
         PathbenchPlan(grid, "astar"),
         PathbenchKernel(grid, "astar kernel", astar_kernel),
+        PathbenchCall(grid, "astar call", astar_call),
         PathbenchKernel(grid, "astar_search (fresh arrays)", astar_fresh),
         PathbenchPlan(grid, "jps"),
         PathbenchKernel(grid, "jps kernel", jps_kernel),
+        PathbenchCall(grid, "jps call", jps_call),
         PythonPathfinding(grid),
         PyAStar2d(grid, core=False),
         PyAStar2d(grid, core=True),
@@ -349,9 +379,10 @@ def targets(all_m: dict[str, dict]) -> list[str]:
     for mname in all_m:
         j = med(mname, "pathbench astar plan()") / med(mname, "pathbench jps plan()")
         jk = med(mname, "astar kernel") / med(mname, "jps kernel")
-        verdict = "met" if min(j, jk) >= 3 else ("kernel only" if jk >= 3 else "NOT met")
+        jc = med(mname, "astar call") / med(mname, "jps call")
+        verdict = "met" if min(j, jc) >= 3 else ("call only" if jc >= 3 else "NOT met")
         rows.append(f"| jps >= 3x faster than astar | {mname} | plan() {j:.1f}x, "
-                    f"kernel {jk:.1f}x | {verdict} |")
+                    f"call {jc:.1f}x, kernel {jk:.1f}x | {verdict} |")
     return rows
 
 

@@ -6,6 +6,7 @@ compiled polyline helpers equal the numpy expressions bit for bit."""
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -28,6 +29,7 @@ from pathbench.kernels.heap import (
 from pathbench.kernels.jps import jps_search, jps_workspace_path, jps_workspace_search, jump_table
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
+from pathbench.kernels.search_state import borrowed_views, search_state, state_views
 from pathbench.planners.grid_search import SearchWorkspace
 from tests.brute_force import is_free, legal_move
 from tests.grid_strategies import tricky_grids
@@ -177,6 +179,31 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20  # the stamps did wrap
+
+
+@nb.njit
+def fill_borrowed(state: np.ndarray, n: int) -> None:
+    g, parent, mark, path, heap = borrowed_views(state, n)
+    g[:] = 1.5
+    parent[:] = 2
+    mark[:] = 3
+    path[:] = 4.5
+    heap[:] = 5
+
+
+@settings(deadline=None)
+@given(st.integers(1, 50), st.integers(1, 60))
+def test_borrowed_views_are_the_state_views(n: int, rows: int) -> None:
+    """The uncounted views a kernel makes cover the state buffer exactly as the views a
+    workspace keeps: each value written through one is read back through the other."""
+    state = search_state(n, rows)
+    fill_borrowed(state, n)
+    g, parent, mark, path, heap = state_views(state, n)
+    assert (g.shape, parent.shape, mark.shape, path.shape, heap.shape) == (
+        (n,), (n,), (n,), (n + 2, 2), (rows, 3))
+    assert sum(v.nbytes for v in (g, parent, mark, path, heap)) == state.nbytes
+    assert (np.all(g == 1.5) and np.all(parent == 2) and np.all(mark == 3)
+            and np.all(path == 4.5) and np.all(heap == 5))
 
 
 def walked_jump(occ: np.ndarray, x: int, y: int, d: int) -> int:

@@ -33,7 +33,7 @@ import numpy as np
 from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
 from pathbench.kernels.polyline import REPEAT_TOLERANCE
-from pathbench.kernels.search_state import search_state, state_views
+from pathbench.kernels.search_state import borrowed_views, search_state
 
 # Direction index (as octile.DX/DY) of the step (dx, dy): _DIRECTION[3 * (dy + 1) + dx + 1].
 _DIRECTION = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
@@ -124,12 +124,12 @@ def _jump(table: np.ndarray, x: int, y: int, d: int, gx: int, gy: int) -> int:
 
 
 @nb.njit(cache=True, inline="always")
-def _successors(row: np.ndarray, px: int, py: int) -> int:
-    """Bit d set for each direction d to jump in from a cell whose ``jump_table`` entries
-    are ``row``, reached in direction (px, py) ((0, 0) for the start). A straight
-    arrival's cell behind is free, so its behind-and-beside cell is blocked exactly when
-    the free side cell's diagonal step backwards is not allowed: the forced neighbours
-    come from the cell's own entries."""
+def _successors(table: np.ndarray, x: int, y: int, px: int, py: int) -> int:
+    """Bit d set for each direction d to jump in from padded cell (x, y), reached in
+    direction (px, py) ((0, 0) for the start). A straight arrival's cell behind is free,
+    so its behind-and-beside cell is blocked exactly when the free side cell's diagonal
+    step backwards is not allowed: the forced neighbours come from the cell's own table
+    entries."""
     if px == 0 and py == 0:
         return 255
     if px != 0 and py != 0:
@@ -137,7 +137,8 @@ def _successors(row: np.ndarray, px: int, py: int) -> int:
     bits = 1 << _direction(px, py)
     for side in (-1, 1):
         sx, sy = (0, side) if px != 0 else (side, 0)
-        if row[_direction(sx, sy)] != 0 and row[_direction(sx - px, sy - py)] == 0:
+        if (table[y, x, _direction(sx, sy)] != 0
+                and table[y, x, _direction(sx - px, sy - py)] == 0):
             bits |= (1 << _direction(sx, sy)) | (1 << _direction(sx + px, sy + py))
     return bits
 
@@ -165,7 +166,7 @@ def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarr
         if node == goal:
             return goal, expansions
         x, y = node % wp, node // wp
-        bits = _successors(table[y, x], _sign(x - parent[node] % wp),
+        bits = _successors(table, x, y, _sign(x - parent[node] % wp),
                            _sign(y - parent[node] // wp))
         while size + 8 > heap.shape[0]:  # room for this node's pushes
             heap = entry_grow(heap)
@@ -233,7 +234,7 @@ def jps_workspace_search(table: np.ndarray, state: np.ndarray, sx: int, sy: int,
     ``state = search_state.search_state(table.shape[0] * table.shape[1], ...)``; ``stamp``
     works as in ``astar.astar_workspace_search`` (``grid_search.StampedMarks``)."""
     wp = table.shape[1]
-    g, parent, mark, _, heap = state_views(state, table.shape[0] * wp)
+    g, parent, mark, _, heap = borrowed_views(state, table.shape[0] * wp)
     goal, expansions = _search(table, g, parent, mark, heap, sx, sy, gx, gy, stamp)
     if goal < 0:
         return np.empty((0, 2), np.int64), expansions
@@ -248,13 +249,13 @@ def _write_path(parent: np.ndarray, goal: int, wp: int, x0: float, y0: float, x1
     one, so only the start cell's centre (against the start) and the goal (against the
     goal cell's centre) can be repeats."""
     m = 1  # cells on the path
-    node = goal
-    while parent[node] != node:
-        prev = parent[node]
-        m += max(abs(node % wp - prev % wp), abs(node // wp - prev // wp))
-        node = prev
-    first = (abs(node % wp - 0.5 - x0) > REPEAT_TOLERANCE
-             or abs(node // wp - 0.5 - y0) > REPEAT_TOLERANCE)
+    node, x, y = goal, goal % wp, goal // wp
+    while parent[node] != node:  # to the start, counting
+        node = parent[node]
+        px, py = node % wp, node // wp
+        m += max(abs(px - x), abs(py - y))
+        x, y = px, py
+    first = abs(x - 0.5 - x0) > REPEAT_TOLERANCE or abs(y - 0.5 - y0) > REPEAT_TOLERANCE
     last = (abs(x1 - (goal % wp - 0.5)) > REPEAT_TOLERANCE
             or abs(y1 - (goal // wp - 0.5)) > REPEAT_TOLERANCE)
     o = 1 if first else 0  # row of cell i: o + i
@@ -262,19 +263,18 @@ def _write_path(parent: np.ndarray, goal: int, wp: int, x0: float, y0: float, x1
     if last:
         out[o + m, 0], out[o + m, 1] = x1, y1
     i = m - 1
-    node = goal
-    while parent[node] != node:
-        prev = parent[node]
-        x, y = node % wp, node // wp
-        dx, dy = _sign(prev % wp - x), _sign(prev // wp - y)
-        while x != prev % wp or y != prev // wp:
-            out[o + i, 0], out[o + i, 1] = x - 0.5, y - 0.5  # padded -> map centre
+    node, x, y = goal, goal % wp, goal // wp
+    while parent[node] != node:  # to the start again, writing each run's cells backwards
+        node = parent[node]
+        px, py = node % wp, node // wp
+        dx, dy = _sign(px - x), _sign(py - y)
+        for _ in range(max(abs(px - x), abs(py - y))):
+            out[o + i, 0], out[o + i, 1] = x - 0.5, y - 0.5  # padded cell -> map centre
             x += dx
             y += dy
             i -= 1
-        node = prev
     if first:
-        out[1, 0], out[1, 1] = node % wp - 0.5, node // wp - 0.5
+        out[1, 0], out[1, 1] = x - 0.5, y - 0.5
     k = o + m + (1 if last else 0)
     if k == 1:
         out[1, 0], out[1, 1] = x0, y0
@@ -291,7 +291,7 @@ def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: floa
     ``path``. Returns (k, 0 if there is no path; the jump points expanded): two ints,
     so the call boxes no array."""
     wp = table.shape[1]
-    g, parent, mark, out, heap = state_views(state, table.shape[0] * wp)
+    g, parent, mark, out, heap = borrowed_views(state, table.shape[0] * wp)
     goal, expansions = _search(table, g, parent, mark, heap, math.floor(x0), math.floor(y0),
                                math.floor(x1), math.floor(y1), stamp)
     if goal < 0:

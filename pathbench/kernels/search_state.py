@@ -1,23 +1,35 @@
 """One buffer for a grid search's per-cell state, its result path and its open list.
 
-A compiled call unboxes every array argument it is given (~0.15 µs each) and boxes every
-array it returns (~1 µs); searches on small maps take a few µs. So a grid workspace keeps
-``g``, ``parent``, ``mark``, a path's worth of points and the heap as contiguous views of
-one int64 buffer: a kernel takes the buffer and makes the same views (``state_views``),
-and can leave its path in ``path`` rows for the caller to copy instead of returning it.
+A compiled call unboxes every array argument it is given (~0.06-0.15 µs each) and boxes
+every array it returns (~1 µs); searches on small maps take a few µs. So a grid workspace
+keeps ``g``, ``parent``, ``mark``, a path's worth of points and the heap as contiguous
+views of one int64 buffer: a kernel takes the buffer and makes the same views, and can
+leave its path in ``path`` rows for the caller to copy instead of returning it. Inside a
+kernel, ``borrowed_views`` makes them without reference counting (numba's views of an
+array each take and drop a reference, atomically, and keep the compiler from holding
+their pointers in registers: 0.15-0.4 µs per JPS call).
 """
 
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 
 @nb.njit(cache=True)
 def search_state(n: int, heap_rows: int) -> np.ndarray:
     """A zeroed buffer for a search over ``n`` vertices whose open list starts with room
     for ``heap_rows`` entries (``mark`` must start at zero; see ``grid_search.StampedMarks``)."""
-    return np.zeros(2 * n + 2 * (n + 2) + 3 * heap_rows, np.int64)
+    return np.zeros(4 * n + 4 + 3 * heap_rows, np.int64)
+
+
+@nb.njit(cache=True, inline="always")
+def _offsets(n: int, size: int) -> tuple[int, int, int, int]:
+    """Where ``parent``/``mark``, ``path`` and ``heap`` start (``g`` at 0), in int64 words,
+    and the heap's rows, in a buffer of ``size`` words for ``n`` vertices."""
+    return n, 2 * n, 4 * n + 4, (size - 4 * n - 4) // 3
 
 
 @nb.njit(cache=True, inline="always")
@@ -26,7 +38,34 @@ def state_views(state: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.n
     """``g`` (float64, n), ``parent`` and ``mark`` (int32, n), ``path`` (float64, n + 2 rows
     of x, y: room for start, every other vertex and goal) and ``heap`` (int64 rows of 3, as
     ``heap.entry_heap``), all views of ``search_state(n, ...)``."""
-    g = state[:n].view(np.float64)
-    links = state[n:2 * n].view(np.int32)
-    path = state[2 * n:4 * n + 4].view(np.float64).reshape(n + 2, 2)
-    return g, links[:n], links[n:], path, state[4 * n + 4:].reshape(-1, 3)
+    links, path, heap, rows = _offsets(n, state.size)
+    pm = state[links:path].view(np.int32)
+    return (state[:links].view(np.float64), pm[:n], pm[n:],
+            state[path:heap].view(np.float64).reshape(n + 2, 2),
+            state[heap:].reshape(rows, 3))
+
+
+@intrinsic
+def _address(typingctx, array, offset):
+    """A void pointer to element ``offset`` of a C-contiguous 1-D array."""
+    if not (isinstance(array, types.Array) and array.ndim == 1 and array.layout == "C"):
+        return None
+
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        return builder.bitcast(builder.gep(data, [args[1]]), cgutils.voidptr_t)
+
+    return types.voidptr(array, types.intp), codegen
+
+
+@nb.njit(cache=True, inline="always")
+def borrowed_views(state: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                        np.ndarray, np.ndarray]:
+    """``state_views`` without reference counting: the views do not keep ``state`` alive,
+    so they are only for the compiled call that was given ``state``, and must not be
+    returned from it."""
+    links, path, heap, rows = _offsets(n, state.size)
+    pm = nb.carray(_address(state, links), 2 * n, np.int32)
+    return (nb.carray(_address(state, 0), n, np.float64), pm[:n], pm[n:],
+            nb.carray(_address(state, path), (n + 2, 2), np.float64),
+            nb.carray(_address(state, heap), (rows, 3), np.int64))
