@@ -18,9 +18,14 @@ d's natural moves (d for a straight d; d and its two straight components for a
 diagonal d) plus the forced ones; the start expands all 8 directions.
 
 JPS+ (ICAPS 2014; Rabin, "JPS+: over 100x faster than A*", Game AI Pro 2, 2015): every
-jump is precomputed per cell and direction (``jump_table``), so a search makes table
-lookups only: a jump is one entry plus the goal tests, and the forced neighbours are
-read off the same row.
+jump, straight and diagonal, is precomputed per cell and direction (``jump_table``), so a
+search makes table lookups only. A jump is one entry plus the goal tests: the goal ahead
+on a straight line within reach; for a diagonal, the goal on it, or the goal seen by the
+straight jump from the diagonal cell in its row or column (Rabin's interception stops at
+that cell whenever the goal's quadrant is in reach; this one looks up that straight jump
+too and stops only if it reaches the goal, as the scanning search did). The forced
+neighbours are read off the cell's own entries. Jump points, expansions and paths are
+those of the scanning JPS.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
+from pathbench.kernels.heap import entry_grow, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
 from pathbench.kernels.polyline import REPEAT_TOLERANCE
 from pathbench.kernels.search_state import borrowed_views, search_state
