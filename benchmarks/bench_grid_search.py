@@ -212,7 +212,7 @@ def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
 
 def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                gy: int) -> tuple[np.ndarray, int]:
-    return jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
+    return jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
 
 
 def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
@@ -223,7 +223,7 @@ def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: flo
 
 def jps_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
              y1: float) -> tuple[int, int]:
-    return jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1, ws.stamp())
+    return jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1)
 
 
 def astar_fresh(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,

@@ -119,12 +119,12 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
             ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
-            ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp()),
+            ws.jumps, ws.state, sx, sy, gx, gy),
         "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
             ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
             ws.heap, ws.stamp()),
         "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
-            ws.jumps, ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, ws.stamp()),
+            ws.jumps, ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
                                                           (gx + 0.5, gy + 0.5)),
         "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),

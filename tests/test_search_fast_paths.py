@@ -26,10 +26,21 @@ from pathbench.kernels.heap import (
     heap_push,
     int_key,
 )
-from pathbench.kernels.jps import jps_search, jps_workspace_path, jps_workspace_search, jump_table
+from pathbench.kernels.jps import (
+    MARK,
+    jps_search,
+    jps_workspace_path,
+    jps_workspace_search,
+    jump_table,
+)
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
-from pathbench.kernels.search_state import borrowed_views, search_state, state_views
+from pathbench.kernels.search_state import (
+    MAX_STAMP,
+    borrowed_views,
+    search_state,
+    state_views,
+)
 from pathbench.planners.grid_search import SearchWorkspace
 from tests.brute_force import is_free, legal_move
 from tests.grid_strategies import tricky_grids
@@ -138,7 +149,7 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
                                      ws.mark, ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
+        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
 
@@ -169,16 +180,17 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
         return
     ws = SearchWorkspace(pb.Grid(occ), heap_rows=1)
     ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
+    ws.jumps[0, 0, MARK] = MAX_STAMP - 5  # jps's own, in padded cell 0's record
     for _ in range(6):
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         got = astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
                                      ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, 1.0)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy, ws.stamp())
+        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-    assert 0 < ws._stamp < 20  # the stamps did wrap
+    assert 0 < ws._stamp < 20 and 0 < ws.jumps[0, 0, MARK] < 20  # the stamps did wrap
 
 
 @nb.njit
@@ -232,7 +244,7 @@ def walked_jump(occ: np.ndarray, x: int, y: int, d: int) -> int:
 def test_jump_table_holds_the_walks(occ: np.ndarray) -> None:
     table = jump_table(padded(occ))
     h, w = occ.shape
-    assert table.shape == (h + 2, w + 2, 8)
+    assert table.shape[:2] == (h + 2, w + 2)
     for y in range(h + 2):
         for x in range(w + 2):
             for d in range(8):
@@ -257,7 +269,7 @@ def test_jps_path_is_the_tidy_polyline_of_its_cells(occ: np.ndarray, data) -> No
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         x0, y0 = sx + data.draw(offsets), sy + data.draw(offsets)
         x1, y1 = gx + data.draw(offsets), gy + data.draw(offsets)
-        k, expansions = jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1, ws.stamp())
+        k, expansions = jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1)
         cells, want_expansions = jps_search(occ, sx, sy, gx, gy)
         want = tidy_polyline(cells, 0.5, x0, y0, x1, y1) if len(cells) else np.empty((0, 2))
         assert np.array_equal(ws.path[:k], want) and expansions == want_expansions

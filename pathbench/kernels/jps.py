@@ -36,14 +36,17 @@ import numba as nb
 import numpy as np
 
 from pathbench.kernels.heap import entry_grow, entry_pop, entry_push, int_key
-from pathbench.kernels.octile import COST, DX, DY, octile, padded, trace_back
+from pathbench.kernels.octile import COST, DX, DY, octile, padded
 from pathbench.kernels.polyline import REPEAT_TOLERANCE
-from pathbench.kernels.search_state import borrowed_views, search_state
+from pathbench.kernels.search_state import MAX_STAMP, borrowed, borrowed_views, search_state
 
 # Direction index (as octile.DX/DY) of the step (dx, dy): _DIRECTION[3 * (dy + 1) + dx + 1].
 _DIRECTION = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
 # The lowest set bit of a byte, for looping over a successor mask's directions in order.
 _LOWEST_BIT = np.array([0] + [(b & -b).bit_length() - 1 for b in range(1, 256)], np.int64)
+# A jump_table record per padded cell, in int32 words: the 8 jump distances, then the
+# search's own MARK and PARENT words and g as a float64 (words 10-11: float64 word G).
+WORDS, MARK, PARENT, G = 12, 8, 9, 5
 
 
 @nb.njit(cache=True, inline="always")
@@ -70,8 +73,10 @@ def _forced(blocked: np.ndarray, q: int, d: int, wp: int) -> bool:
 
 @nb.njit(cache=True)
 def jump_table(pad: np.ndarray) -> np.ndarray:
-    """Jump distances of a padded grid (``octile.padded``): int32, shape pad.shape + (8,),
-    entry [y, x, d] for free cell (x, y) and direction d (``octile.DX``/``DY``).
+    """Jump distances of a padded grid (``octile.padded``), in one JPS+ node record per
+    cell: int32, shape pad.shape + (WORDS,), entry [y, x, d] for free cell (x, y) and
+    direction d (``octile.DX``/``DY``); the record's MARK, PARENT and G words, zero here,
+    are the search's (``jps_workspace_path``), next to the jumps it reads.
 
     Straight d (0-3): k > 0 if the k-th cell along d is the first with a forced
     neighbour; diagonal d (4-7): k > 0 if the k-th cell along d is the first from which a
@@ -84,8 +89,8 @@ def jump_table(pad: np.ndarray) -> np.ndarray:
     hp, wp = pad.shape
     blocked = pad.reshape(-1)
     n = blocked.size
-    table = np.zeros((hp, wp, 8), np.int32)
-    t = table.reshape(n, 8)
+    table = np.zeros((hp, wp, WORDS), np.int32)
+    t = table.reshape(n, WORDS)
     for d in range(8):
         dx, dy = DX[d], DY[d]
         step = dy * wp + dx
@@ -148,31 +153,51 @@ def _successors(table: np.ndarray, x: int, y: int, px: int, py: int) -> int:
     return bits
 
 
+@nb.njit(cache=True, inline="always")
+def _new_stamp(words: np.ndarray, n: int) -> int:
+    """A stamp above every MARK word (stamp: reached; stamp + 1: closed), as
+    ``grid_search.StampedMarks``. The highest mark written is kept in the MARK word of
+    padded cell 0, a border corner no search reaches; past MAX_STAMP every mark is
+    cleared first (once per ~10^9 searches)."""
+    top = words[MARK]
+    if top + 2 > MAX_STAMP:
+        for p in range(n):
+            words[p * WORDS + MARK] = 0
+        top = 0
+    words[MARK] = top + 2
+    return top + 1
+
+
 @nb.njit(cache=True)
-def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarray,
-            heap: np.ndarray, sx: int, sy: int, gx: int, gy: int, stamp: int) -> tuple[int, int]:
+def _search(table: np.ndarray, heap: np.ndarray, sx: int, sy: int, gx: int,
+            gy: int) -> tuple[int, int]:
     """A* over jump points from cell (sx, sy) to (gx, gy); ties on f go to the larger g.
     Returns (the padded goal cell, or -1 if unreachable) and the number of jump points
-    expanded; the path is in ``parent``."""
+    expanded; the path is in the PARENT words."""
     wp = table.shape[1]
+    n = table.shape[0] * wp
+    words = borrowed(table, 0, n * WORDS, np.int32)  # cell p's record at p * WORDS
+    g = borrowed(table, 0, n * WORDS // 2, np.float64)  # its g at p * WORDS // 2 + G
+    stamp = _new_stamp(words, n)
     closed = stamp + 1
     start, goal = (sy + 1) * wp + sx + 1, (gy + 1) * wp + gx + 1
-    g[start] = 0.0
-    parent[start] = start
-    mark[start] = stamp
+    g[start * WORDS // 2 + G] = 0.0
+    words[start * WORDS + PARENT] = start
+    words[start * WORDS + MARK] = stamp
     size = entry_push(heap, 0, int_key(octile(sx, sy, gx, gy)), ~int_key(0.0), start)
     expansions = 0
     while size > 0:
         node, size = entry_pop(heap, size)
-        if mark[node] == closed:
+        r = node * WORDS
+        if words[r + MARK] == closed:
             continue
-        mark[node] = closed
+        words[r + MARK] = closed
         expansions += 1
         if node == goal:
             return goal, expansions
         x, y = node % wp, node // wp
-        bits = _successors(table, x, y, _sign(x - parent[node] % wp),
-                           _sign(y - parent[node] // wp))
+        parent = words[r + PARENT]
+        bits = _successors(table, x, y, _sign(x - parent % wp), _sign(y - parent // wp))
         while size + 8 > heap.shape[0]:  # room for this node's pushes
             heap = entry_grow(heap)
         while bits:
@@ -180,43 +205,55 @@ def _search(table: np.ndarray, g: np.ndarray, parent: np.ndarray, mark: np.ndarr
             bits &= bits - 1
             k = _jump(table, x, y, d, gx + 1, gy + 1)
             jp = node + k * (DY[d] * wp + DX[d])
-            if k == 0 or mark[jp] == closed:
+            q = jp * WORDS
+            if k == 0 or words[q + MARK] == closed:
                 continue
-            cand = g[node] + k * COST[d]  # = octile(node, jp) to the last bit
-            if mark[jp] != stamp or cand < g[jp]:
-                g[jp] = cand
-                parent[jp] = node
-                mark[jp] = stamp
+            cand = g[r // 2 + G] + k * COST[d]  # = octile(node, jp) to the last bit
+            if words[q + MARK] != stamp or cand < g[q // 2 + G]:
+                g[q // 2 + G] = cand
+                words[q + PARENT] = node
+                words[q + MARK] = stamp
                 h = octile(x + k * DX[d], y + k * DY[d], gx + 1, gy + 1)
                 size = entry_push(heap, size, int_key(cand + h), ~int_key(cand), jp)
     return -1, expansions
 
 
 @nb.njit(cache=True)
-def _interpolate(jumps: np.ndarray) -> np.ndarray:
-    """Every cell on the straight and diagonal runs between consecutive jump points."""
-    n = 1
-    for i in range(jumps.shape[0] - 1):
-        n += max(abs(jumps[i + 1, 0] - jumps[i, 0]), abs(jumps[i + 1, 1] - jumps[i, 1]))
-    cells = np.empty((n, 2), np.int64)
-    cells[0] = jumps[0]
-    k = 1
-    for i in range(jumps.shape[0] - 1):
-        dx = _sign(jumps[i + 1, 0] - jumps[i, 0])
-        dy = _sign(jumps[i + 1, 1] - jumps[i, 1])
-        while cells[k - 1, 0] != jumps[i + 1, 0] or cells[k - 1, 1] != jumps[i + 1, 1]:
-            cells[k, 0] = cells[k - 1, 0] + dx
-            cells[k, 1] = cells[k - 1, 1] + dy
-            k += 1
-    return cells
+def _count(table: np.ndarray, goal: int) -> int:
+    """The number of cells on the path that ends at padded cell ``goal`` (its PARENT
+    words lead back to the start)."""
+    wp = table.shape[1]
+    words = borrowed(table, 0, table.size, np.int32)
+    m = 1
+    node, x, y = goal, goal % wp, goal // wp
+    while words[node * WORDS + PARENT] != node:
+        node = words[node * WORDS + PARENT]
+        px, py = node % wp, node // wp
+        m += max(abs(px - x), abs(py - y))
+        x, y = px, py
+    return m
 
 
 @nb.njit(cache=True)
-def _cells(parent: np.ndarray, goal: int, wp: int) -> np.ndarray:
-    """The map cells of the path that ends at padded cell ``goal``, every one."""
-    jumps = trace_back(parent, goal, wp)
-    jumps -= 1  # padded -> map cells
-    return _interpolate(jumps)
+def _trace(table: np.ndarray, goal: int, m: int, out: np.ndarray, row: int,
+           shift: float) -> None:
+    """Writes the ``m`` cells (``_count``) of the path that ends at padded cell ``goal``,
+    from start to goal, as (x, y) + ``shift`` into rows row .. row + m - 1 of ``out``
+    (walking the PARENT words back from the goal)."""
+    wp = table.shape[1]
+    words = borrowed(table, 0, table.size, np.int32)
+    i = row + m - 1
+    node, x, y = goal, goal % wp, goal // wp
+    while words[node * WORDS + PARENT] != node:
+        node = words[node * WORDS + PARENT]
+        px, py = node % wp, node // wp
+        dx, dy = _sign(px - x), _sign(py - y)
+        for _ in range(max(abs(px - x), abs(py - y))):
+            out[i, 0], out[i, 1] = x + shift, y + shift
+            x += dx
+            y += dy
+            i -= 1
+    out[i, 0], out[i, 1] = x + shift, y + shift  # the start
 
 
 @nb.njit(cache=True)
@@ -228,77 +265,53 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     (``jps_workspace_path``).
     """
     pad = padded(occ)
-    n = pad.size
-    return jps_workspace_search(jump_table(pad), search_state(n, 1024), sx, sy, gx, gy, 1)
+    return jps_workspace_search(jump_table(pad), search_state(pad.size, 1024), sx, sy, gx, gy)
 
 
 @nb.njit(cache=True)
 def jps_workspace_search(table: np.ndarray, state: np.ndarray, sx: int, sy: int, gx: int,
-                         gy: int, stamp: int) -> tuple[np.ndarray, int]:
-    """``jps_search`` with ``table = jump_table(padded(occ))`` and the arrays of
-    ``state = search_state.search_state(table.shape[0] * table.shape[1], ...)``; ``stamp``
-    works as in ``astar.astar_workspace_search`` (``grid_search.StampedMarks``)."""
-    wp = table.shape[1]
-    g, parent, mark, _, heap = borrowed_views(state, table.shape[0] * wp)
-    goal, expansions = _search(table, g, parent, mark, heap, sx, sy, gx, gy, stamp)
+                         gy: int) -> tuple[np.ndarray, int]:
+    """``jps_search`` with ``table = jump_table(padded(occ))`` (whose records also hold the
+    search's marks, parents and g: one search at a time per table) and the open list of
+    ``state = search_state.search_state(table.shape[0] * table.shape[1], ...)``."""
+    heap = borrowed_views(state, table.shape[0] * table.shape[1])[4]
+    goal, expansions = _search(table, heap, sx, sy, gx, gy)
     if goal < 0:
         return np.empty((0, 2), np.int64), expansions
-    return _cells(parent, goal, wp), expansions
-
-
-@nb.njit(cache=True)
-def _write_path(parent: np.ndarray, goal: int, wp: int, x0: float, y0: float, x1: float,
-                y1: float, out: np.ndarray) -> int:
-    """``tidy_polyline(cells, 0.5, x0, y0, x1, y1)`` of the path's cells written straight
-    into ``out`` (no array made); returns its number of rows. Consecutive cells differ by
-    one, so only the start cell's centre (against the start) and the goal (against the
-    goal cell's centre) can be repeats."""
-    m = 1  # cells on the path
-    node, x, y = goal, goal % wp, goal // wp
-    while parent[node] != node:  # to the start, counting
-        node = parent[node]
-        px, py = node % wp, node // wp
-        m += max(abs(px - x), abs(py - y))
-        x, y = px, py
-    first = abs(x - 0.5 - x0) > REPEAT_TOLERANCE or abs(y - 0.5 - y0) > REPEAT_TOLERANCE
-    last = (abs(x1 - (goal % wp - 0.5)) > REPEAT_TOLERANCE
-            or abs(y1 - (goal // wp - 0.5)) > REPEAT_TOLERANCE)
-    o = 1 if first else 0  # row of cell i: o + i
-    out[0, 0], out[0, 1] = x0, y0
-    if last:
-        out[o + m, 0], out[o + m, 1] = x1, y1
-    i = m - 1
-    node, x, y = goal, goal % wp, goal // wp
-    while parent[node] != node:  # to the start again, writing each run's cells backwards
-        node = parent[node]
-        px, py = node % wp, node // wp
-        dx, dy = _sign(px - x), _sign(py - y)
-        for _ in range(max(abs(px - x), abs(py - y))):
-            out[o + i, 0], out[o + i, 1] = x - 0.5, y - 0.5  # padded cell -> map centre
-            x += dx
-            y += dy
-            i -= 1
-    if first:
-        out[1, 0], out[1, 1] = x - 0.5, y - 0.5
-    k = o + m + (1 if last else 0)
-    if k == 1:
-        out[1, 0], out[1, 1] = x0, y0
-        k = 2
-    return k
+    m = _count(table, goal)
+    cells = np.empty((m, 2), np.int64)
+    _trace(table, goal, m, cells, 0, -1)  # padded -> map cells
+    return cells, expansions
 
 
 @nb.njit(cache=True)
 def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: float, x1: float,
-                       y1: float, stamp: int) -> tuple[int, int]:
+                       y1: float) -> tuple[int, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
-    the path left as the world polyline the planner reports (start, every cell centre,
-    goal, repeats dropped: ``polyline.tidy_polyline``) in the first k rows of the state's
-    ``path``. Returns (k, 0 if there is no path; the jump points expanded): two ints,
-    so the call boxes no array."""
+    the path left as the world polyline the planner reports in the first k rows of the
+    state's ``path``: ``polyline.tidy_polyline`` of the cells (start, every cell centre,
+    goal, repeats dropped), written in place. Consecutive cells differ by one, so only the
+    start cell's centre (against the start) and the goal (against the goal cell's centre)
+    can be repeats. Returns (k, 0 if there is no path; the jump points expanded): two
+    ints, so the call boxes no array."""
     wp = table.shape[1]
-    g, parent, mark, out, heap = borrowed_views(state, table.shape[0] * wp)
-    goal, expansions = _search(table, g, parent, mark, heap, math.floor(x0), math.floor(y0),
-                               math.floor(x1), math.floor(y1), stamp)
+    _, _, _, out, heap = borrowed_views(state, table.shape[0] * wp)
+    goal, expansions = _search(table, heap, math.floor(x0), math.floor(y0), math.floor(x1),
+                               math.floor(y1))
     if goal < 0:
         return 0, expansions
-    return _write_path(parent, goal, wp, x0, y0, x1, y1, out), expansions
+    sx, sy = math.floor(x0) + 0.5, math.floor(y0) + 0.5  # the start cell's centre
+    first = abs(sx - x0) > REPEAT_TOLERANCE or abs(sy - y0) > REPEAT_TOLERANCE
+    last = (abs(x1 - (math.floor(x1) + 0.5)) > REPEAT_TOLERANCE
+            or abs(y1 - (math.floor(y1) + 0.5)) > REPEAT_TOLERANCE)
+    o = 1 if first else 0
+    m = _count(table, goal)
+    _trace(table, goal, m, out, o, -0.5)  # padded cell -> map cell centre
+    out[0, 0], out[0, 1] = x0, y0  # over the start cell's centre, if dropped
+    if last:
+        out[o + m, 0], out[o + m, 1] = x1, y1
+    k = o + m + (1 if last else 0)
+    if k == 1:
+        out[1, 0], out[1, 1] = x0, y0
+        k = 2
+    return k, expansions

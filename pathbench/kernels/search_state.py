@@ -17,6 +17,10 @@ import numpy as np
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
+# Searches mark vertices with int32 stamps (``grid_search.StampedMarks``): stamp s for
+# reached, s + 1 for closed. Past this, the marks are cleared and the stamps start again.
+MAX_STAMP = 2**31 - 2
+
 
 @nb.njit(cache=True)
 def search_state(n: int, heap_rows: int) -> np.ndarray:
@@ -47,8 +51,8 @@ def state_views(state: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.n
 
 @intrinsic
 def _address(typingctx, array, offset):
-    """A void pointer to element ``offset`` of a C-contiguous 1-D array."""
-    if not (isinstance(array, types.Array) and array.ndim == 1 and array.layout == "C"):
+    """A void pointer to element ``offset`` (in memory order) of a C-contiguous array."""
+    if not (isinstance(array, types.Array) and array.layout == "C"):
         return None
 
     def codegen(context, builder, signature, args):
@@ -59,13 +63,21 @@ def _address(typingctx, array, offset):
 
 
 @nb.njit(cache=True, inline="always")
+def borrowed(array: np.ndarray, offset: int, shape: int | tuple[int, ...],
+             dtype: type) -> np.ndarray:
+    """The memory of C-contiguous ``array`` from element ``offset`` on, as a C array of
+    ``shape`` and ``dtype``, without reference counting: it does not keep ``array``
+    alive, so it is only for the compiled call that was given ``array``, and must not be
+    returned from it."""
+    return nb.carray(_address(array, offset), shape, dtype)
+
+
+@nb.njit(cache=True, inline="always")
 def borrowed_views(state: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                         np.ndarray, np.ndarray]:
-    """``state_views`` without reference counting: the views do not keep ``state`` alive,
-    so they are only for the compiled call that was given ``state``, and must not be
-    returned from it."""
+    """``state_views`` made with ``borrowed`` (so, only inside the call given ``state``)."""
     links, path, heap, rows = _offsets(n, state.size)
-    pm = nb.carray(_address(state, links), 2 * n, np.int32)
-    return (nb.carray(_address(state, 0), n, np.float64), pm[:n], pm[n:],
-            nb.carray(_address(state, path), (n + 2, 2), np.float64),
-            nb.carray(_address(state, heap), (rows, 3), np.int64))
+    pm = borrowed(state, links, 2 * n, np.int32)
+    return (borrowed(state, 0, n, np.float64), pm[:n], pm[n:],
+            borrowed(state, path, (n + 2, 2), np.float64),
+            borrowed(state, heap, (rows, 3), np.int64))

@@ -18,7 +18,7 @@ from pathbench.kernels.astar import astar_workspace_path
 from pathbench.kernels.jps import jump_table
 from pathbench.kernels.octile import move_masks, padded
 from pathbench.kernels.polyline import tidy_polyline
-from pathbench.kernels.search_state import search_state, state_views
+from pathbench.kernels.search_state import MAX_STAMP, search_state, state_views
 from pathbench.planners.base import Planner, PlanResult
 from pathbench.planners.registry import register
 
@@ -38,9 +38,7 @@ class StampedMarks:
     ``stamp + 1`` (closed); entries left by earlier searches are smaller, so nothing is
     cleared between searches (see ``astar.astar_workspace_search``)."""
 
-    # a search writes stamp + 1 into int32; past this, mark is cleared and the stamps start
-    # again (once per ~10^9 searches)
-    MAX_STAMP = 2**31 - 2
+    MAX_STAMP = MAX_STAMP  # past this, mark is cleared (once per ~10^9 searches)
 
     def __init__(self, mark: np.ndarray) -> None:
         self.mark = mark  # int32, all zero
