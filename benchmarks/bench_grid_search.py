@@ -152,7 +152,7 @@ class PathbenchCall(PathbenchKernel):
         return lambda: self.search(self.grid, self.ws, x0, y0, x1, y1)
 
     def cells(self, result: tuple[np.ndarray | int, int]) -> np.ndarray:
-        path = result[0] if isinstance(result[0], np.ndarray) else self.ws.path[:result[0]]
+        path = result[0] if isinstance(result[0], np.ndarray) else self.ws.jump_path[:result[0]]
         return path - 0.5  # start and goal are cell centres: the path is cell centres
 
 
@@ -212,7 +212,7 @@ def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
 
 def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                gy: int) -> tuple[np.ndarray, int]:
-    return jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
+    return jps_workspace_search(ws.jumps, ws.heap, sx, sy, gx, gy)
 
 
 def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
@@ -223,7 +223,7 @@ def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: flo
 
 def jps_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
              y1: float) -> tuple[int, int]:
-    return jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1)
+    return jps_workspace_path(ws.jumps, ws.heap, x0, y0, x1, y1)
 
 
 def astar_fresh(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,

@@ -119,12 +119,12 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
             ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
-            ws.jumps, ws.state, sx, sy, gx, gy),
+            ws.jumps, ws.heap, sx, sy, gx, gy),
         "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
             ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
             ws.heap, ws.stamp()),
         "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
-            ws.jumps, ws.state, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5),
+            ws.jumps, ws.heap, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
                                                           (gx + 0.5, gy + 0.5)),
         "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),
@@ -167,7 +167,7 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         assert abs(results["astar plan()"].length - length(a[0])) < 1e-9, q
         assert abs(results["jps plan()"].length - length(a[0])) < 1e-9, q
         k, jps_expansions = results["JPS call"]
-        assert np.array_equal(ws.path[:k], results["jps plan()"].path), q
+        assert np.array_equal(ws.jump_path[:k], results["jps plan()"].path), q
         assert jps_expansions == j[1] == results["jps plan()"].expansions, q
         for name in ("A*", "JPS"):
             if f"{name} kernel before" in results:

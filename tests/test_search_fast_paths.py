@@ -15,6 +15,7 @@ from hypothesis.extra.numpy import arrays
 import pathbench as pb
 from pathbench.geometry import tidy_path
 from pathbench.kernels.astar import astar_search, astar_workspace_search
+from pathbench.kernels.borrowed import borrowed
 from pathbench.kernels.heap import (
     bits_key,
     entry_heap,
@@ -28,6 +29,7 @@ from pathbench.kernels.heap import (
 )
 from pathbench.kernels.jps import (
     MARK,
+    MAX_STAMP,
     jps_search,
     jps_workspace_path,
     jps_workspace_search,
@@ -35,12 +37,6 @@ from pathbench.kernels.jps import (
 )
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
-from pathbench.kernels.search_state import (
-    MAX_STAMP,
-    borrowed_views,
-    search_state,
-    state_views,
-)
 from pathbench.planners.grid_search import SearchWorkspace
 from tests.brute_force import is_free, legal_move
 from tests.grid_strategies import tricky_grids
@@ -149,7 +145,7 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
                                      ws.mark, ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
+        got = jps_workspace_search(ws.jumps, ws.heap, sx, sy, gx, gy)
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
 
@@ -178,7 +174,8 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
     free = np.argwhere(~occ)
     if len(free) == 0:
         return
-    ws = SearchWorkspace(pb.Grid(occ), heap_rows=1)
+    ws = SearchWorkspace(pb.Grid(occ))
+    ws.heap = entry_heap(1)
     ws._stamp = SearchWorkspace.MAX_STAMP - 5  # wraps within the next queries
     ws.jumps[0, 0, MARK] = MAX_STAMP - 5  # jps's own, in padded cell 0's record
     for _ in range(6):
@@ -187,35 +184,27 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
                                      ws.heap, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, 1.0)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
-        got = jps_workspace_search(ws.jumps, ws.state, sx, sy, gx, gy)
+        got = jps_workspace_search(ws.jumps, ws.heap, sx, sy, gx, gy)
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20 and 0 < ws.jumps[0, 0, MARK] < 20  # the stamps did wrap
 
 
 @nb.njit
-def fill_borrowed(state: np.ndarray, n: int) -> None:
-    g, parent, mark, path, heap = borrowed_views(state, n)
-    g[:] = 1.5
-    parent[:] = 2
-    mark[:] = 3
-    path[:] = 4.5
-    heap[:] = 5
+def write_borrowed(array: np.ndarray, offset: int, n: int) -> None:
+    view = borrowed(array, offset, n, np.float64)
+    view[:] = np.arange(n) + 0.5
 
 
 @settings(deadline=None)
-@given(st.integers(1, 50), st.integers(1, 60))
-def test_borrowed_views_are_the_state_views(n: int, rows: int) -> None:
-    """The uncounted views a kernel makes cover the state buffer exactly as the views a
-    workspace keeps: each value written through one is read back through the other."""
-    state = search_state(n, rows)
-    fill_borrowed(state, n)
-    g, parent, mark, path, heap = state_views(state, n)
-    assert (g.shape, parent.shape, mark.shape, path.shape, heap.shape) == (
-        (n,), (n,), (n,), (n + 2, 2), (rows, 3))
-    assert sum(v.nbytes for v in (g, parent, mark, path, heap)) == state.nbytes
-    assert (np.all(g == 1.5) and np.all(parent == 2) and np.all(mark == 3)
-            and np.all(path == 4.5) and np.all(heap == 5))
+@given(st.integers(0, 20), st.integers(0, 20))
+def test_borrowed_is_the_arrays_memory(offset: int, n: int) -> None:
+    """A borrowed view writes exactly its part of the array's memory."""
+    array = np.zeros(2 * (offset + n + 3), np.int32)
+    write_borrowed(array, 2 * offset, n)
+    got = array.view(np.float64)
+    assert np.array_equal(got[offset:offset + n], np.arange(n) + 0.5)
+    assert not got[:offset].any() and not got[offset + n:].any()
 
 
 def walked_jump(occ: np.ndarray, x: int, y: int, d: int) -> int:
@@ -269,10 +258,10 @@ def test_jps_path_is_the_tidy_polyline_of_its_cells(occ: np.ndarray, data) -> No
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         x0, y0 = sx + data.draw(offsets), sy + data.draw(offsets)
         x1, y1 = gx + data.draw(offsets), gy + data.draw(offsets)
-        k, expansions = jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1)
+        k, expansions = jps_workspace_path(ws.jumps, ws.heap, x0, y0, x1, y1)
         cells, want_expansions = jps_search(occ, sx, sy, gx, gy)
         want = tidy_polyline(cells, 0.5, x0, y0, x1, y1) if len(cells) else np.empty((0, 2))
-        assert np.array_equal(ws.path[:k], want) and expansions == want_expansions
+        assert np.array_equal(ws.jump_path[:k], want) and expansions == want_expansions
 
 
 def numpy_tidy(points: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:

@@ -35,18 +35,20 @@ import math
 import numba as nb
 import numpy as np
 
-from pathbench.kernels.heap import entry_grow, entry_pop, entry_push, int_key
+from pathbench.kernels.borrowed import borrowed
+from pathbench.kernels.heap import entry_grow, entry_heap, entry_pop, entry_push, int_key
 from pathbench.kernels.octile import COST, DX, DY, octile, padded
 from pathbench.kernels.polyline import REPEAT_TOLERANCE
-from pathbench.kernels.search_state import MAX_STAMP, borrowed, borrowed_views, search_state
 
 # Direction index (as octile.DX/DY) of the step (dx, dy): _DIRECTION[3 * (dy + 1) + dx + 1].
 _DIRECTION = np.array([6, 3, 7, 2, -1, 0, 5, 1, 4], np.int64)
 # The lowest set bit of a byte, for looping over a successor mask's directions in order.
 _LOWEST_BIT = np.array([0] + [(b & -b).bit_length() - 1 for b in range(1, 256)], np.int64)
-# A jump_table record per padded cell, in int32 words: the 8 jump distances, then the
-# search's own MARK and PARENT words and g as a float64 (words 10-11: float64 word G).
-WORDS, MARK, PARENT, G = 12, 8, 9, 5
+# A jump_table record per padded cell, 64 bytes in int32 words: the 8 jump distances, then
+# the search's own MARK and PARENT words, its g (float64 word G = int32 words 10-11) and
+# point i of the last path (float64 words PATH, PATH + 1 of record i = int32 words 12-15).
+WORDS, MARK, PARENT, G, PATH = 16, 8, 9, 5, 6
+MAX_STAMP = 2**31 - 2  # the largest MARK word; past it the marks are cleared
 
 
 @nb.njit(cache=True, inline="always")
@@ -75,8 +77,9 @@ def _forced(blocked: np.ndarray, q: int, d: int, wp: int) -> bool:
 def jump_table(pad: np.ndarray) -> np.ndarray:
     """Jump distances of a padded grid (``octile.padded``), in one JPS+ node record per
     cell: int32, shape pad.shape + (WORDS,), entry [y, x, d] for free cell (x, y) and
-    direction d (``octile.DX``/``DY``); the record's MARK, PARENT and G words, zero here,
-    are the search's (``jps_workspace_path``), next to the jumps it reads.
+    direction d (``octile.DX``/``DY``). The rest of a record (zero here) is the search's:
+    its MARK, PARENT and G words, next to the jumps it reads, and a point of its result
+    (``path_rows``); so one search at a time per table.
 
     Straight d (0-3): k > 0 if the k-th cell along d is the first with a forced
     neighbour; diagonal d (4-7): k > 0 if the k-th cell along d is the first from which a
@@ -155,10 +158,10 @@ def _successors(table: np.ndarray, x: int, y: int, px: int, py: int) -> int:
 
 @nb.njit(cache=True, inline="always")
 def _new_stamp(words: np.ndarray, n: int) -> int:
-    """A stamp above every MARK word (stamp: reached; stamp + 1: closed), as
-    ``grid_search.StampedMarks``. The highest mark written is kept in the MARK word of
-    padded cell 0, a border corner no search reaches; past MAX_STAMP every mark is
-    cleared first (once per ~10^9 searches)."""
+    """A stamp above every MARK word (stamp: reached; stamp + 1: closed; so nothing is
+    cleared between searches, as ``grid_search.StampedMarks``). The highest mark written is
+    kept in the MARK word of padded cell 0, a border corner no search reaches; past
+    MAX_STAMP every mark is cleared first (once per ~10^9 searches)."""
     top = words[MARK]
     if top + 2 > MAX_STAMP:
         for p in range(n):
@@ -235,25 +238,25 @@ def _count(table: np.ndarray, goal: int) -> int:
 
 
 @nb.njit(cache=True)
-def _trace(table: np.ndarray, goal: int, m: int, out: np.ndarray, row: int,
+def _trace(table: np.ndarray, goal: int, m: int, out: np.ndarray, first: int, stride: int,
            shift: float) -> None:
     """Writes the ``m`` cells (``_count``) of the path that ends at padded cell ``goal``,
-    from start to goal, as (x, y) + ``shift`` into rows row .. row + m - 1 of ``out``
-    (walking the PARENT words back from the goal)."""
+    from start to goal, as (x, y) + ``shift`` into flat ``out``: cell i at
+    out[first + i * stride] and the next element (walking the PARENT words back)."""
     wp = table.shape[1]
     words = borrowed(table, 0, table.size, np.int32)
-    i = row + m - 1
+    i = first + (m - 1) * stride
     node, x, y = goal, goal % wp, goal // wp
     while words[node * WORDS + PARENT] != node:
         node = words[node * WORDS + PARENT]
         px, py = node % wp, node // wp
         dx, dy = _sign(px - x), _sign(py - y)
         for _ in range(max(abs(px - x), abs(py - y))):
-            out[i, 0], out[i, 1] = x + shift, y + shift
+            out[i], out[i + 1] = x + shift, y + shift
             x += dx
             y += dy
-            i -= 1
-    out[i, 0], out[i, 1] = x + shift, y + shift  # the start
+            i -= stride
+    out[i], out[i + 1] = x + shift, y + shift  # the start
 
 
 @nb.njit(cache=True)
@@ -264,54 +267,59 @@ def jps_search(occ: np.ndarray, sx: int, sy: int, gx: int, gy: int) -> tuple[np.
     jump points expanded. Allocates its arrays, the jump table too; planners reuse theirs
     (``jps_workspace_path``).
     """
-    pad = padded(occ)
-    return jps_workspace_search(jump_table(pad), search_state(pad.size, 1024), sx, sy, gx, gy)
+    return jps_workspace_search(jump_table(padded(occ)), entry_heap(1024), sx, sy, gx, gy)
 
 
 @nb.njit(cache=True)
-def jps_workspace_search(table: np.ndarray, state: np.ndarray, sx: int, sy: int, gx: int,
+def jps_workspace_search(table: np.ndarray, heap: np.ndarray, sx: int, sy: int, gx: int,
                          gy: int) -> tuple[np.ndarray, int]:
-    """``jps_search`` with ``table = jump_table(padded(occ))`` (whose records also hold the
-    search's marks, parents and g: one search at a time per table) and the open list of
-    ``state = search_state.search_state(table.shape[0] * table.shape[1], ...)``."""
-    heap = borrowed_views(state, table.shape[0] * table.shape[1])[4]
+    """``jps_search`` on ``table = jump_table(padded(occ))``, whose records hold the
+    search's state (reused from search to search), with open list storage ``heap``
+    (``heap.entry_heap``; a search that fills it continues in its own larger copy)."""
     goal, expansions = _search(table, heap, sx, sy, gx, gy)
     if goal < 0:
         return np.empty((0, 2), np.int64), expansions
     m = _count(table, goal)
     cells = np.empty((m, 2), np.int64)
-    _trace(table, goal, m, cells, 0, -1)  # padded -> map cells
+    _trace(table, goal, m, cells.reshape(-1), 0, 2, -1)  # padded -> map cells
     return cells, expansions
 
 
+def path_rows(table: np.ndarray) -> np.ndarray:
+    """The points ``jps_workspace_path`` leaves in ``table``'s records, as a (cells, 2)
+    float64 view (not contiguous: one row per 64-byte record)."""
+    return table.reshape(-1, WORDS)[:, 2 * PATH:].view(np.float64)
+
+
 @nb.njit(cache=True)
-def jps_workspace_path(table: np.ndarray, state: np.ndarray, x0: float, y0: float, x1: float,
+def jps_workspace_path(table: np.ndarray, heap: np.ndarray, x0: float, y0: float, x1: float,
                        y1: float) -> tuple[int, int]:
     """``jps_workspace_search`` between the cells of world points (x0, y0) and (x1, y1),
-    the path left as the world polyline the planner reports in the first k rows of the
-    state's ``path``: ``polyline.tidy_polyline`` of the cells (start, every cell centre,
-    goal, repeats dropped), written in place. Consecutive cells differ by one, so only the
-    start cell's centre (against the start) and the goal (against the goal cell's centre)
-    can be repeats. Returns (k, 0 if there is no path; the jump points expanded): two
-    ints, so the call boxes no array."""
-    wp = table.shape[1]
-    _, _, _, out, heap = borrowed_views(state, table.shape[0] * wp)
+    the path left as the world polyline the planner reports in the first k rows of
+    ``path_rows(table)``: ``polyline.tidy_polyline`` of the cells (start, every cell
+    centre, goal, repeats dropped), written in place. Consecutive cells differ by one, so
+    only the start cell's centre (against the start) and the goal (against the goal
+    cell's centre) can be repeats; the path has at most cells + 2 <= records points.
+    Returns (k, 0 if there is no path; the jump points expanded): two ints, so the call
+    boxes no array."""
     goal, expansions = _search(table, heap, math.floor(x0), math.floor(y0), math.floor(x1),
                                math.floor(y1))
     if goal < 0:
         return 0, expansions
+    out = borrowed(table, 0, table.size // 2, np.float64)  # point i at i * WORDS // 2 + PATH
     sx, sy = math.floor(x0) + 0.5, math.floor(y0) + 0.5  # the start cell's centre
     first = abs(sx - x0) > REPEAT_TOLERANCE or abs(sy - y0) > REPEAT_TOLERANCE
     last = (abs(x1 - (math.floor(x1) + 0.5)) > REPEAT_TOLERANCE
             or abs(y1 - (math.floor(y1) + 0.5)) > REPEAT_TOLERANCE)
     o = 1 if first else 0
     m = _count(table, goal)
-    _trace(table, goal, m, out, o, -0.5)  # padded cell -> map cell centre
-    out[0, 0], out[0, 1] = x0, y0  # over the start cell's centre, if dropped
+    row = WORDS // 2
+    _trace(table, goal, m, out, o * row + PATH, row, -0.5)  # padded cell -> map cell centre
+    out[PATH], out[PATH + 1] = x0, y0  # over the start cell's centre, if dropped
     if last:
-        out[o + m, 0], out[o + m, 1] = x1, y1
+        out[(o + m) * row + PATH], out[(o + m) * row + PATH + 1] = x1, y1
     k = o + m + (1 if last else 0)
     if k == 1:
-        out[1, 0], out[1, 1] = x0, y0
+        out[row + PATH], out[row + PATH + 1] = x0, y0
         k = 2
     return k, expansions

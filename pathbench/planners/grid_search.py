@@ -15,10 +15,10 @@ import numpy as np
 
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_workspace_path
-from pathbench.kernels.jps import jump_table
+from pathbench.kernels.heap import entry_heap
+from pathbench.kernels.jps import jump_table, path_rows
 from pathbench.kernels.octile import move_masks, padded
 from pathbench.kernels.polyline import tidy_polyline
-from pathbench.kernels.search_state import MAX_STAMP, search_state, state_views
 from pathbench.planners.base import Planner, PlanResult
 from pathbench.planners.registry import register
 
@@ -38,10 +38,12 @@ class StampedMarks:
     ``stamp + 1`` (closed); entries left by earlier searches are smaller, so nothing is
     cleared between searches (see ``astar.astar_workspace_search``)."""
 
-    MAX_STAMP = MAX_STAMP  # past this, mark is cleared (once per ~10^9 searches)
+    # a search writes stamp + 1 into int32; past this, mark is cleared and the stamps start
+    # again (once per ~10^9 searches)
+    MAX_STAMP = 2**31 - 2
 
-    def __init__(self, mark: np.ndarray) -> None:
-        self.mark = mark  # int32, all zero
+    def __init__(self, n: int) -> None:
+        self.mark = np.zeros(n, np.int32)
         self._stamp = -1
 
     def stamp(self) -> int:
@@ -57,30 +59,35 @@ class SearchWorkspace(StampedMarks):
     """The arrays of a grid search on one grid, reused from query to query.
 
     ``padded`` is the grid's occupancy in a blocked border (``octile.padded``), ``moves``
-    the legal moves of its cells (``octile.move_masks``). ``state`` is one buffer
-    (``search_state``) holding, as views (``state_views``): ``g`` (float64), ``parent`` and
-    ``mark`` (int32), one entry per padded cell and never cleared (``StampedMarks``);
-    ``path``, room for one path's points (where ``jps`` leaves its result); ``heap``, the
-    open list's storage (``heap.entry_heap``), by default room for one entry per padded
-    cell (a search that fills it continues in its own larger copy); only the part a search
-    uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table, made on
-    first use. Holds a reference to its grid, so a workspace is never matched to another
-    grid that reuses the id of a dead one.
+    the legal moves of its cells (``octile.move_masks``); ``g`` (float64), ``parent`` and
+    ``mark`` (int32) have one entry per padded cell and are never cleared (``StampedMarks``).
+    ``heap`` is the open
+    list's storage (``heap.entry_heap``), room for one entry per padded cell; only the part
+    a search uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table (whose
+    records also hold JPS's own search state and result, ``jump_path``), made on first
+    use, and shares the heap. Holds a reference to its grid, so a workspace is never
+    matched to another grid that reuses the id of a dead one.
     """
 
-    def __init__(self, grid: Grid, heap_rows: int | None = None) -> None:
+    def __init__(self, grid: Grid) -> None:
         self.grid = grid
         self.padded = padded(grid.occupancy)
         self.moves = move_masks(self.padded)
         n = self.padded.size
-        self.state = search_state(n, n + 8 if heap_rows is None else heap_rows)
-        self.g, self.parent, mark, self.path, self.heap = state_views(self.state, n)
-        super().__init__(mark)
+        super().__init__(n)
+        self.g = np.empty(n)
+        self.parent = np.empty(n, np.int32)
+        self.heap = entry_heap(n + 8)
 
     @cached_property
     def jumps(self) -> np.ndarray:
-        """``jps.jump_table(self.padded)``, computed on first use (then a plain attribute)."""
+        """``jps.jump_table(self.padded)``, built on first use (then a plain attribute)."""
         return jump_table(self.padded)
+
+    @cached_property
+    def jump_path(self) -> np.ndarray:
+        """``jps.path_rows(self.jumps)``: where ``jps_workspace_path`` leaves its path."""
+        return path_rows(self.jumps)
 
 
 _local = threading.local()

@@ -24,7 +24,7 @@ class JumpPointSearch(Planner):
               rng: np.random.Generator | None) -> PlanResult:
         ws = workspace(grid)
         (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
-        k, expansions = jps_workspace_path(ws.jumps, ws.state, x0, y0, x1, y1)
+        k, expansions = jps_workspace_path(ws.jumps, ws.heap, x0, y0, x1, y1)
         if k == 0:
             return PlanResult.failure(expansions=expansions)
-        return PlanResult(True, ws.path[:k].copy(), expansions=expansions)
+        return PlanResult(True, ws.jump_path[:k].copy(), expansions=expansions)

@@ -26,7 +26,7 @@ class AnyAngleWorkspace(StampedMarks):
         self.grid = grid
         self.px, self.py = vertex_points(grid.height, grid.width)
         n = self.px.size
-        super().__init__(np.zeros(n, np.int32))
+        super().__init__(n)
         self.g = np.empty(n)
         self.parent = np.empty(n, np.int32)
 
