@@ -20,7 +20,7 @@ What is timed (time.perf_counter, garbage collector off during each scenario):
                            return the path's cells as a new array
   astar / jps call         the compiled call plan() makes (astar_workspace_path /
                            jps_workspace_path: search and world polyline; jps leaves the
-                           polyline in the workspace and returns two ints)
+                           polyline in its jump table and returns two ints)
   astar_search             the allocating kernel API (fresh padded grid and arrays per call)
   python-pathfinding       AStarFinder.find_path (octile heuristic, diagonal only when
                            both side cells are free); the node grid is built once per

@@ -17,7 +17,7 @@ table shows medians over the queries.
                     path's cells as a new array
     call            astar_workspace_path / jps_workspace_path, the compiled call each
                     plan() makes: search and world polyline (A* returns it as a new
-                    array, JPS leaves it in the workspace and returns two ints)
+                    array, JPS leaves it in its jump table and returns two ints)
     plan()          pb.make("astar" / "jps").plan(grid, start, goal): query checks, search,
                     path building, validation and length
     before          (with --before REV, REV b185153 or later: the workspace-heap arguments)
