@@ -73,6 +73,13 @@ def _forced(blocked: np.ndarray, q: int, d: int, wp: int) -> bool:
     return (not blocked[q + 1] and blocked[back + 1]) or (not blocked[q - 1] and blocked[back - 1])
 
 
+# jump_table's sweeps: (ascending?, their directions; -1 pads). An entry reads the cell one
+# step ahead, so a direction's sweep runs against its step; a diagonal also reads its two
+# straight components there, made in the same sweep or an earlier one.
+_SWEEPS = ((True, np.array([2, 3, 6, -1])), (False, np.array([0, 1, 4, 5])),
+           (True, np.array([7, -1, -1, -1])))
+
+
 @nb.njit(cache=True)
 def jump_table(pad: np.ndarray) -> np.ndarray:
     """Jump distances of a padded grid (``octile.padded``), in one JPS+ node record per
@@ -86,29 +93,31 @@ def jump_table(pad: np.ndarray) -> np.ndarray:
     straight component of d has a jump point (k > 0 there). Both: -k <= 0 if the walk
     stops first, after k free steps (the next step is blocked, or for a diagonal cuts a
     corner). A jump point is then the k-th cell unless the goal comes first. Blocked
-    cells get 0. One sweep per direction, the cell ahead done before the cell behind;
-    the diagonal sweeps read the finished straight entries.
+    cells get 0. Three sweeps over the records (``_SWEEPS``), each entry made from the
+    entries one step ahead.
     """
     hp, wp = pad.shape
     blocked = pad.reshape(-1)
     n = blocked.size
     table = np.zeros((hp, wp, WORDS), np.int32)
     t = table.reshape(n, WORDS)
-    for d in range(8):
-        dx, dy = DX[d], DY[d]
-        step = dy * wp + dx
-        dh, dv = 1 - dx, 2 - dy  # a diagonal's straight components (x first)
+    for ascending, dirs in _SWEEPS:
         for i in range(n):
-            p = n - 1 - i if step > 0 else i  # the cell ahead of p is done first
+            p = i if ascending else n - 1 - i
             if blocked[p]:
                 continue
-            q = p + step
-            if blocked[q] or (d >= 4 and (blocked[p + dx] or blocked[p + dy * wp])):
-                t[p, d] = 0
-            elif (_forced(blocked, q, d, wp) if d < 4 else t[q, dh] > 0 or t[q, dv] > 0):
-                t[p, d] = 1
-            else:
-                t[p, d] = t[q, d] + 1 if t[q, d] > 0 else t[q, d] - 1
+            for d in dirs:
+                if d < 0:
+                    break
+                dx, dy = DX[d], DY[d]
+                q = p + dy * wp + dx
+                if blocked[q] or (d >= 4 and (blocked[p + dx] or blocked[p + dy * wp])):
+                    t[p, d] = 0
+                elif (_forced(blocked, q, d, wp) if d < 4
+                      else t[q, 1 - dx] > 0 or t[q, 2 - dy] > 0):  # its straight components
+                    t[p, d] = 1
+                else:
+                    t[p, d] = t[q, d] + 1 if t[q, d] > 0 else t[q, d] - 1
     return table
 
 
