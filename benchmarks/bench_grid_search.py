@@ -144,7 +144,7 @@ class PathbenchKernel(Contender):
 
 class PathbenchCall(PathbenchKernel):
     """The compiled call of plan(), ``search(grid, ws, x0, y0, x1, y1)`` on the cell centres;
-    returns (the world polyline, or the number of its rows left in ``ws.path``;
+    returns (the world polyline, or the number of its rows left in ``ws.jump_path``;
     expansions)."""
 
     def prepare(self, sc: pb.Scenario) -> Call:
