@@ -1,21 +1,31 @@
 """A* and JPS on the shared MovingAI maps and a 1024^2 map: A*'s expansions per second, JPS
-against A* (kernels and the public plan()), and optionally both kernels of an earlier git
-revision, all measured side by side in one process.
+against A* (kernels, the compiled calls plan() makes, and the public plan()), the JPS+ jump
+table's build time and size, and optionally both kernels of an earlier git revision, all
+measured side by side in one process.
 
 On demand, not part of the tests (results: docs/benchmarks.md, "A* and JPS kernels").
 Per map, ``--scenarios`` queries spread evenly over the scenario file sorted by optimal
-length. Every query runs ``--repeats`` rounds; a round times each contender once, in an
-order shuffled per round (seeded), with ``time.perf_counter`` (or, with ``--clock thread``,
-``time.thread_time``: CPU time of this thread, which a loaded machine inflates less) and
-the garbage collector off; a contender's time on a query is the median of its rounds. The
+length. Every query runs ``--repeats`` rounds; a round times each contender once (``--batch``
+calls in a row, the time divided by them), in an order shuffled per round (seeded), with
+``time.perf_counter_ns`` (``--clock wall``) or this thread's CPU time (``--clock cpu``,
+``time.thread_time_ns``: other processes' time on a loaded machine left out) and the
+garbage collector off; a contender's time on a query is the median of its rounds. The
 table shows medians over the queries.
 
     kernel          astar_workspace_search / jps_workspace_search on cell indices, in the
-                    per-grid workspace plan() reuses (SearchWorkspace)
+                    per-grid workspace plan() reuses (SearchWorkspace); both return the
+                    path's cells as a new array
+    call            astar_workspace_path / jps_workspace_path, the compiled call each
+                    plan() makes: search and world polyline (A* returns it as a new
+                    array, JPS leaves it in its jump table and returns two ints)
     plan()          pb.make("astar" / "jps").plan(grid, start, goal): query checks, search,
                     path building, validation and length
-    before          (with --before REV) the two kernels as of REV, loaded from git, in
-                    arrays of their own; they must give the same cells and expansions
+    before          (with --before REV, REV b185153 or later: the workspace-heap arguments)
+                    the two search kernels as of REV, loaded from git, in arrays of their
+                    own and, for JPS, REV's own jump table; they must give the same cells
+                    and expansions
+    table           jps.jump_table, built once per grid (median of 4 builds, the first
+                    on first use in the workspace), and its size per padded cell
 
 "A* M exp/s" is A*'s expanded nodes (closed-list insertions; the count the kernel returns)
 divided by the kernel's median time, per query, then the median over queries; "total"
@@ -25,8 +35,8 @@ checked against A*'s length (1e-9).
 ``den520d-x4`` is den520d with every cell a 4 x 4 block (1028 x 1024): each query of the
 den520d file, start in the top-left cell of its block and goal in the bottom-right one.
 
-    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before c9ed1c3]
-        [--scenarios 20] [--repeats 7] [--clock wall|thread]
+    NUMBA_CACHE_DIR=.numba_cache python benchmarks/bench_jps_vs_astar.py [--before b185153]
+        [--scenarios 20] [--repeats 7] [--clock cpu --batch 10] [--maps arena den520d]
 """
 
 from __future__ import annotations
@@ -34,10 +44,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import gc
-import hashlib
-import importlib
 import importlib.util
-import inspect
 import os
 import random
 import statistics
@@ -52,8 +59,9 @@ from types import ModuleType
 import numpy as np
 
 import pathbench as pb
-from pathbench.kernels.astar import astar_workspace_search
-from pathbench.kernels.jps import jps_workspace_search, jump_table
+from pathbench.kernels.astar import astar_workspace_path, astar_workspace_search
+from pathbench.kernels.heap import entry_heap
+from pathbench.kernels.jps import jps_workspace_path, jps_workspace_search, jump_table
 from pathbench.planners.grid_search import SearchWorkspace
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -68,28 +76,16 @@ Query = tuple[int, int, int, int]
 
 
 def load_before(rev: str, name: str) -> ModuleType:
-    """pathbench/kernels/NAME.py as of git revision ``rev``, imported with the kernels it
-    imports as of ``rev`` too: that revision's ``pathbench/kernels`` as a package of its own
-    (the kernels import only each other), so it runs on the helpers it was written for."""
-    package = "kernels_" + hashlib.sha1(rev.encode()).hexdigest()[:12]
-    if package not in sys.modules:
-        git = ["git", "-C", str(ROOT)]
-        listing = subprocess.run([*git, "ls-tree", "--name-only", rev, "pathbench/kernels/"],
-                                 check=True, capture_output=True, text=True).stdout.split()
-        folder = Path(tempfile.mkdtemp()) / package
-        folder.mkdir()
-        for path in listing:
-            if path.endswith(".py"):
-                src = subprocess.run([*git, "show", f"{rev}:{path}"], check=True,
-                                     capture_output=True, text=True).stdout
-                (folder / Path(path).name).write_text(
-                    src.replace("pathbench.kernels.", f"{package}."))
-        spec = importlib.util.spec_from_file_location(
-            package, folder / "__init__.py", submodule_search_locations=[str(folder)])
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[package] = module
-        spec.loader.exec_module(module)
-    return importlib.import_module(f"{package}.{name}")
+    """pathbench/kernels/NAME.py as of git revision ``rev``, imported as a separate module."""
+    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/{name}.py"],
+                         check=True, capture_output=True, text=True).stdout
+    path = Path(tempfile.mkdtemp()) / f"{name}_before.py"
+    path.write_text(src)
+    spec = importlib.util.spec_from_file_location(f"{name}_before", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
 
 
 def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:
@@ -123,49 +119,43 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
             ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, ws.g, ws.parent, ws.mark, ws.heap,
-            ws.stamp()),
+            ws.jumps, ws.heap, sx, sy, gx, gy),
+        "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
+            ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
+            ws.heap, ws.stamp()),
+        "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
+            ws.jumps, ws.heap, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
                                                           (gx + 0.5, gy + 0.5)),
         "jps plan()": lambda sx, sy, gx, gy: jps.plan(grid, (sx + 0.5, sy + 0.5),
                                                       (gx + 0.5, gy + 0.5)),
     }
     if old is not None:
-        out.update(before_calls(ws, *old))
+        old_astar, old_jps = old
+        n = ws.padded.size
+        stamp = [-1]
+
+        def next_stamp() -> int:
+            stamp[0] += 2
+            return stamp[0]
+
+        table = old_jps.jump_table(ws.padded)
+        g, parent, mark, heap = (np.empty(n), np.empty(n, np.int32), np.zeros(n, np.int32),
+                                 entry_heap(n + 8))
+        out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
+            ws.moves, sx, sy, gx, gy, 1.0, g, parent, mark, heap, next_stamp())
+        out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+            ws.padded, table, sx, sy, gx, gy, g, parent, mark, heap, next_stamp())
     return out
 
 
-def before_calls(ws: SearchWorkspace, old_astar: ModuleType, old_jps: ModuleType,
-                 old_heap: ModuleType) -> dict[str, Callable]:
-    """The --before revision's kernels in arrays of their own, called as that revision asks:
-    c9ed1c3's take the padded grid and int64 parent/mark and no heap; later ones (with a
-    ``heap`` parameter) the move masks, int32 parent/mark and ``heap.entry_heap`` storage,
-    as the workspace holds them."""
-    n = ws.padded.size
-    takes_heap = "heap" in inspect.signature(old_astar.astar_workspace_search.py_func).parameters
-    index = np.int32 if takes_heap else np.int64
-    g, parent, mark = np.empty(n), np.empty(n, index), np.zeros(n, index)
-    heap = (old_heap.entry_heap(n + 8),) if takes_heap else ()
-    moves = ws.moves if takes_heap else ws.padded
-    stamp = [-1]
-
-    def next_stamp() -> int:
-        stamp[0] += 2
-        return stamp[0]
-
-    return {
-        "A* kernel before": lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
-            moves, sx, sy, gx, gy, 1.0, g, parent, mark, *heap, next_stamp()),
-        "JPS kernel before": lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
-            ws.padded, ws.jumps(), sx, sy, gx, gy, g, parent, mark, *heap, next_stamp()),
-    }
-
-
 def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None,
-            clock: Callable[[], float]) -> dict:
+            clock: Callable[[], int], batch: int) -> dict:
     """Per contender, the median seconds per query; A*'s expansions; checks the paths."""
     ws = SearchWorkspace(grid)
-    ws.jumps()
+    t0 = clock()
+    table = ws.jumps  # built here, on first use
+    table_s = [clock() - t0]
     calls = contenders(grid, ws, old)
     order = random.Random(0)
     times: dict[str, list[float]] = {k: [] for k in calls}
@@ -176,6 +166,9 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         assert abs(length(a[0]) - length(j[0])) < 1e-9, q
         assert abs(results["astar plan()"].length - length(a[0])) < 1e-9, q
         assert abs(results["jps plan()"].length - length(a[0])) < 1e-9, q
+        k, jps_expansions = results["JPS call"]
+        assert np.array_equal(ws.jump_path[:k], results["jps plan()"].path), q
+        assert jps_expansions == j[1] == results["jps plan()"].expansions, q
         for name in ("A*", "JPS"):
             if f"{name} kernel before" in results:
                 new, was = results[f"{name} kernel"], results[f"{name} kernel before"]
@@ -187,19 +180,21 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         try:
             for _ in range(repeats):
                 for k in order.sample(list(calls), len(calls)):
+                    call = calls[k]
                     t0 = clock()
-                    calls[k](*q)
-                    rounds[k].append(clock() - t0)
+                    for _ in range(batch):
+                        call(*q)
+                    rounds[k].append((clock() - t0) / batch / 1e9)
         finally:
             gc.enable()
         for k in calls:
             times[k].append(statistics.median(rounds[k]))
-    table_s = []
     for _ in range(3):
         t0 = clock()
         jump_table(ws.padded)
         table_s.append(clock() - t0)
-    return {"times": times, "expansions": expansions, "table": statistics.median(table_s)}
+    return {"times": times, "expansions": expansions, "table": statistics.median(table_s) / 1e9,
+            "table_bytes": table.nbytes / ws.padded.size}
 
 
 def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
@@ -209,14 +204,17 @@ def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
     rate = statistics.median(e / t["A* kernel"]) / 1e6
     total = e.sum() / t["A* kernel"].sum() / 1e6
     cells = [f"{name} ({grid.width}x{grid.height})", f"{len(e)}", f"{statistics.median(e):.0f}",
-             f"{1e3 * med['A* kernel']:.3f}", f"{rate:.1f} / {total:.1f}"]
+             f"{1e3 * med['A* kernel']:.4f}", f"{rate:.1f} / {total:.1f}"]
     if old:
         b = t["A* kernel before"]
         cells.append(f"{statistics.median(e / b) / 1e6:.1f} / {e.sum() / b.sum() / 1e6:.1f}")
-        cells.append(f"{1e3 * med['JPS kernel before']:.3f}")
-    cells += [f"{1e3 * med['JPS kernel']:.3f}", f"{med['A* kernel'] / med['JPS kernel']:.1f}",
-              f"{1e3 * med['astar plan()']:.3f}", f"{1e3 * med['jps plan()']:.3f}",
-              f"{med['astar plan()'] / med['jps plan()']:.1f}", f"{1e3 * m['table']:.2f}"]
+        cells.append(f"{1e3 * med['JPS kernel before']:.4f}")
+    for a, j in (("A* kernel", "JPS kernel"), ("A* call", "JPS call"),
+                 ("astar plan()", "jps plan()")):
+        if a != "A* kernel":
+            cells.append(f"{1e3 * med[a]:.4f}")
+        cells += [f"{1e3 * med[j]:.4f}", f"{med[a] / med[j]:.1f}"]
+    cells += [f"{1e3 * m['table']:.2f}", f"{m['table_bytes']:.0f}"]
     return "| " + " | ".join(cells) + " |"
 
 
@@ -227,26 +225,28 @@ def main() -> None:
     ap.add_argument("--scenarios", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--maps", nargs="+", default=[*MAPS, *SCALED], choices=[*MAPS, *SCALED])
-    ap.add_argument("--clock", choices=["wall", "thread"], default="wall",
-                    help="time.perf_counter (wall) or time.thread_time (this thread's CPU)")
+    ap.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                    help="time.perf_counter_ns, or this thread's CPU time (thread_time_ns)")
+    ap.add_argument("--batch", type=int, default=1, help="calls per timed sample")
     args = ap.parse_args()
-    old = tuple(load_before(args.before, name) for name in ("astar", "jps", "heap")) \
+    clock = time.perf_counter_ns if args.clock == "wall" else time.thread_time_ns
+    old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
         if args.before else None
-    clock = time.thread_time if args.clock == "thread" else time.perf_counter
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
-          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds, "
-          f"{args.clock} clock")
+          f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds "
+          f"of {args.batch} call(s), {args.clock} clock")
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
         head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
-    head += ["JPS kernel ms", "JPS kernel speed-up over A*", "astar plan() ms",
-             "jps plan() ms", "jps plan() speed-up", "jump table ms (once per grid)"]
+    head += ["JPS kernel ms", "JPS kernel speed-up over A*", "A* call ms", "JPS call ms",
+             "JPS call speed-up", "astar plan() ms", "jps plan() ms", "jps plan() speed-up",
+             "jump table ms (once per grid)", "jump table bytes per cell"]
     print("| " + " | ".join(head) + " |")
     print("|---|" + "---:|" * (len(head) - 1))
     for name in args.maps:
         grid, queries = load_case(name, args.scenarios)
-        print(row(name, grid, measure(grid, queries, args.repeats, old, clock), old is not None),
-              flush=True)
+        m = measure(grid, queries, args.repeats, old, clock, args.batch)
+        print(row(name, grid, m, old is not None), flush=True)
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Callable
+from functools import cached_property
 from typing import TypeVar
 
 import numpy as np
@@ -15,7 +16,7 @@ import numpy as np
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_workspace_path
 from pathbench.kernels.heap import entry_heap
-from pathbench.kernels.jps import jump_table
+from pathbench.kernels.jps import jump_table, path_rows
 from pathbench.kernels.octile import move_masks, padded
 from pathbench.kernels.polyline import tidy_polyline
 from pathbench.planners.base import Planner, PlanResult
@@ -62,8 +63,9 @@ class SearchWorkspace(StampedMarks):
     ``mark`` (int32) have one entry per padded cell and are never cleared (``StampedMarks``).
     ``heap`` is the open
     list's storage (``heap.entry_heap``), room for one entry per padded cell; only the part
-    a search uses is ever touched. JPS also reads ``jumps()``, the grid's straight jump
-    distances, made on first use. Holds a reference to its grid, so a workspace is never
+    a search uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table (whose
+    records also hold JPS's own search state and result, ``jump_path``), made on first
+    use, and shares the heap. Holds a reference to its grid, so a workspace is never
     matched to another grid that reuses the id of a dead one.
     """
 
@@ -76,13 +78,16 @@ class SearchWorkspace(StampedMarks):
         self.g = np.empty(n)
         self.parent = np.empty(n, np.int32)
         self.heap = entry_heap(n + 8)
-        self._jumps: np.ndarray | None = None
 
+    @cached_property
     def jumps(self) -> np.ndarray:
-        """``jps.jump_table(self.padded)``, computed once per workspace."""
-        if self._jumps is None:
-            self._jumps = jump_table(self.padded)
-        return self._jumps
+        """``jps.jump_table(self.padded)``, built on first use (then a plain attribute)."""
+        return jump_table(self.padded)
+
+    @cached_property
+    def jump_path(self) -> np.ndarray:
+        """``jps.path_rows(self.jumps)``: where ``jps_workspace_path`` leaves its path."""
+        return path_rows(self.jumps)
 
 
 _local = threading.local()
