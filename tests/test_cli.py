@@ -90,13 +90,9 @@ def test_all_expands_to_every_option_and_turns_on_multirun():
     assert expand_arguments(["-m", "env=all"]).count("-m") == 1
 
 
-def test_small_multirun_end_to_end_then_resume(tmp_path):
-    sweep = tmp_path / "sweep"
-    args = ["planner=astar,dijkstra", "env=movingai,random", "runner.trials=3",
-            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}",
-            "runner.progress=false"]
-    first = pathbench_cli(*args, cwd=tmp_path)
-    assert first.returncode == 0, first.stderr
+def test_small_multirun_end_to_end_then_resume(small_sweep):
+    """conftest.small_sweep: astar and dijkstra (and pio, which runs nothing on static envs)."""
+    sweep, first = small_sweep.sweep, small_sweep.run
     trials = load_sweep(sweep)
     assert len(trials) == 2 * 2 * 2 * 3  # planners x envs x scenarios x trials
     assert set(trials["status"]) == {"ok"}
@@ -110,7 +106,7 @@ def test_small_multirun_end_to_end_then_resume(tmp_path):
     kept = [*sweep.glob("*/trials.parquet"), *sweep.glob("*/manifest.json"),
             *sweep.glob("*/resolved_config.yaml"), sweep / "summary.md", sweep / "report/README.md"]
     mtimes = {f: f.stat().st_mtime_ns for f in kept}
-    again = pathbench_cli(*args, cwd=tmp_path)
+    again = pathbench_cli(*small_sweep.args, cwd=small_sweep.cwd)
     assert again.returncode == 0, again.stderr
     assert again.stdout.count("0 trials run, 6 already recorded") == 4
     assert "is up to date" in again.stdout  # the report is not rendered again

@@ -4,7 +4,6 @@ first-run compile notice, ``list`` / ``describe``, and ``planner=all`` with --co
 from __future__ import annotations
 
 import io
-import json
 import os
 import re
 import subprocess
@@ -15,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from pathbench.cli import expand_arguments
+from pathbench.dry_run import count_jobs
 from pathbench.planners import list_planners, planner_class
 from pathbench.progress import PlainProgress, plain_line
 from pathbench.resources import config_dir
@@ -27,32 +27,25 @@ def pathbench(*args: str, cwd: Path, env: dict | None = None) -> subprocess.Comp
                           timeout=900)
 
 
-def test_dry_run_counts_are_the_real_runs_rows(tmp_path):
+def test_dry_run_counts_are_the_real_runs_rows(small_sweep):
     """Every job's count equals the rows its trials.parquet holds after the run; a planner
-    that does not apply counts 0; run again, everything is "already recorded"."""
-    sweep = tmp_path / "sweep"
-    args = ["planner=astar,pio", "env=movingai,random", "runner.trials=2",
-            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}"]
-    dry = pathbench("--dry-run", *args, cwd=tmp_path)
-    assert dry.returncode == 0, dry.stderr
-    assert not sweep.exists()  # a dry run writes nothing
+    that does not apply counts 0; run again, everything is "already recorded"
+    (conftest.small_sweep: the dry run, then the run)."""
+    dry, run, sweep = small_sweep.dry, small_sweep.run, small_sweep.sweep
+    assert not small_sweep.dry_wrote  # a dry run writes nothing
     assert dry.stdout.splitlines()[-1] == (
-        "dry run: 4 jobs, 8 trials (8 to run, 0 already recorded); nothing was run")
+        "dry run: 6 jobs, 24 trials (24 to run, 0 already recorded); nothing was run")
     assert "0 trials (pio does not apply to static env movingai)" in dry.stdout
-    counts = json.loads(subprocess.run(
-        [sys.executable, "-m", "pathbench.dry_run", *args], cwd=tmp_path, capture_output=True,
-        text=True, check=True).stdout)
+    counts = count_jobs(expand_arguments(list(small_sweep.args)))  # the dry run's, per job
 
-    run = pathbench(*args, cwd=tmp_path)
-    assert run.returncode == 0, run.stderr
     rows = load_sweep(sweep).groupby("job").size().to_dict()
-    assert {j["subdir"]: j["trials"] for j in counts if j["trials"]} == rows
-    assert "sweep: 8/8 trials (100%)" in run.stderr  # the sweep's one line, off a terminal
+    assert {j.subdir: j.trials for j in counts if j.trials} == rows
+    assert "sweep: 24/24 trials (100%)" in run.stderr  # the sweep's one line, off a terminal
     assert "@" not in run.stderr  # no job's own progress line
 
-    again = pathbench("--dry-run", *args, cwd=tmp_path)
+    again = pathbench("--dry-run", *small_sweep.args, cwd=small_sweep.cwd)
     assert again.stdout.splitlines()[-1] == (
-        "dry run: 4 jobs, 8 trials (0 to run, 8 already recorded); nothing was run")
+        "dry run: 6 jobs, 24 trials (0 to run, 24 already recorded); nothing was run")
 
 
 def test_dry_run_of_a_single_run_and_of_a_bad_setting(tmp_path):
