@@ -49,10 +49,24 @@ BAD_SETTINGS = [
     (["smooth=cubic"], ["smooth = 'cubic'", "'none', 'bspline'"]),
     (["env=random", "+env.params.widht=3"], ["env.params.widht", "did you mean 'width'"]),
     (["env=dyn_env1", "env.dynamic.dt=-1"], ["env.dynamic.dt = -1", "(0, inf]"]),
-    (["planner=astar", "+planner.params.n_ants=-3"], ["planner.params", "'n_ants'"]),
+    (["planner=astar", "+planner.params.n_ants=-3"],
+     ["planner.params", "planner 'astar' has no parameter 'n_ants'"]),
     (["planner=astr"], ["Could not find 'planner/astr'", "astar"]),
+    (["env=env9"], ["Could not find 'env/env9'", "env1"]),
+    (["env=movingai", "env.map=/no/such.map"],
+     ["env.map = '/no/such.map': no such file", "a MovingAI .map file"]),
+    (["env=movingai", "env.select.mode=most"],
+     ["env.select.mode = 'most' is not allowed", "'all', 'first'"]),
     (["-m", "planner=astar,dijkstra", "seed=-1"], ["seed = -1"]),
 ]
+
+# A generator's own check runs when the job builds its env: Hydra has made the job's folder
+# by then (no trial runs); these cases run with their own hydra.run.dir / hydra.sweep.dir.
+BAD_IN_A_JOB = [
+    (["env=random", "env.params.density=1.5"],
+     ["uniform_random: density=1.5 is outside the allowed range [0, 1)"]),
+]
+CASES = BAD_SETTINGS + BAD_IN_A_JOB
 
 DRIVER = textwrap.dedent("""
     import contextlib, io, json, sys
@@ -81,9 +95,10 @@ def _where(tmp: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory) -> tuple[list[dict], Path]:
-    """Every case of BAD_SETTINGS through ``pathbench.cli.main`` in one fresh process."""
+    """Every case of CASES through ``pathbench.cli.main`` in one fresh process."""
     tmp = tmp_path_factory.mktemp("bad_settings")
     cases = [[*argv, *_where(tmp)] for argv, _ in BAD_SETTINGS]
+    cases += [[*argv, *_where(tmp / "in_a_job")] for argv, _ in BAD_IN_A_JOB]
     proc = subprocess.run([sys.executable, "-c", DRIVER, json.dumps(cases)], cwd=tmp,
                           capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
@@ -91,8 +106,8 @@ def results(tmp_path_factory) -> tuple[list[dict], Path]:
 
 
 @pytest.mark.parametrize(("index", "argv", "expected"),
-                         [(i, a, e) for i, (a, e) in enumerate(BAD_SETTINGS)],
-                         ids=[" ".join(a) for a, _ in BAD_SETTINGS])
+                         [(i, a, e) for i, (a, e) in enumerate(CASES)],
+                         ids=[" ".join(a) for a, _ in CASES])
 def test_bad_setting_exits_2_with_one_line(results, index, argv, expected):
     found, _ = results
     res = found[index]
@@ -116,7 +131,8 @@ def _pathbench(*args: str, cwd: Path, env: dict | None = None) -> subprocess.Com
                           timeout=600)
 
 
-@pytest.mark.parametrize("argv", [["runner.timeout_s=0"], ["env.select.n=-1"], ["runner=dask"]])
+@pytest.mark.parametrize("argv", [["runner.timeout_s=0"], ["env.select.n=-1"], ["runner=dask"],
+                                  ["env=env9"]])
 def test_bad_setting_as_its_own_process(tmp_path, argv):
     res = _pathbench(*argv, *_where(tmp_path), cwd=tmp_path)
     assert res.returncode == 2

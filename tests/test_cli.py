@@ -1,4 +1,5 @@
-"""The pathbench command end to end: configs compose, sweeps write parquet, resume, bad input."""
+"""The pathbench command end to end: configs compose, sweeps write parquet, resume (bad input:
+test_bad_settings_cli.py)."""
 
 from __future__ import annotations
 
@@ -121,21 +122,6 @@ def test_single_run_writes_trials_and_summary(tmp_path):
     assert res.returncode == 0, res.stderr
     assert len(load_sweep(out)) == 6
     assert "| movingai/random-32-32-20 | astar" in res.stdout
-
-
-@pytest.mark.parametrize(("args", "message"), [
-    (["planner=astr"], "Could not find 'planner/astr'"),
-    (["env=env9"], "Could not find 'env/env9'"),
-    (["planner=astar", "+planner.params.n_ants=-3"], "planner 'astar' has no parameter 'n_ants'"),
-    (["env=movingai", "env.map=/no/such.map"], "env.map = '/no/such.map': no such file"),
-    (["env=movingai", "env.select.mode=most"], "env.select.mode = 'most' is not allowed"),
-    (["env=random", "env.params.density=1.5"], "density"),
-])
-def test_bad_configuration_fails_before_any_trial(tmp_path, args, message):
-    res = pathbench_cli(*args, f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
-    assert res.returncode != 0
-    assert message in res.stderr + res.stdout
-    assert not list(tmp_path.rglob("trials.parquet"))
 
 
 def test_third_party_planner_and_config_dir(tmp_path):
