@@ -197,7 +197,8 @@ def test_a_sweeps_second_job_reads_the_optima_and_a_resume_needs_none(tmp_path: 
     manifest = json.loads(next(sweep.glob("*/manifest.json")).read_text())
     assert {q["anyangle_status"] for q in manifest["queries"]} == {"computed"}
 
-    again = pathbench_cli(*args, cwd=tmp_path, env={})
+    in_process = "hydra/launcher=basic"  # one job at a time from here: nothing to race for
+    again = pathbench_cli(*args, in_process, cwd=tmp_path, env={})
     assert again.returncode == 0, again.stderr
     assert "reference optima:" not in again.stdout  # nothing to run: no optimum is needed
     assert {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")} == entries
@@ -209,7 +210,7 @@ def test_a_sweeps_second_job_reads_the_optima_and_a_resume_needs_none(tmp_path: 
         with open(entry, "wb") as out:
             np.savez(out, **arrays)
     entries = {f: f.stat().st_mtime_ns for f in (sweep / ".cache").rglob("*.npz")}
-    third = pathbench_cli("-m", "planner=dijkstra", *args[1:], cwd=tmp_path, env={})
+    third = pathbench_cli("-m", "planner=dijkstra", *args[1:], in_process, cwd=tmp_path, env={})
     assert third.returncode == 0, third.stderr
     assert "dijkstra@random: 3 trials run" in third.stdout
     dijkstra = load_sweep(sweep).query("planner == 'dijkstra'")

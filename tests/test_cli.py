@@ -171,7 +171,7 @@ def test_a_labelled_planner_config_is_its_own_row(tmp_path):
     sweep = tmp_path / "sweep"
     res = pathbench_cli(f"--config-dir={tmp_path / 'user_conf'}",
                         "planner=sync_bidir_astar,sync_loose", "env=env1", "runner.trials=1",
-                        f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+                        f"hydra.sweep.dir={sweep}", "hydra/launcher=basic", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     trials = load_sweep(sweep).set_index("planner")
     assert set(trials.index) == {"sync_bidir_astar", "sync_loose"}

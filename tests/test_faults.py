@@ -16,6 +16,10 @@ from test_cli import pathbench_cli
 from pathbench.results import LOCK_FILE, TRIALS_FILE, load_sweep
 
 FAST = ["env=env1", "runner.trials=2", "runner.timeout_s=1", "runner.progress=false"]
+# A multirun whose jobs run one after the other in the command's own process: for the tests
+# of what a job does with its folder or its workers, not of how the launcher spreads jobs
+# (the faulty planners' multirun keeps the default launcher).
+IN_PROCESS = "hydra/launcher=basic"
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +90,7 @@ def test_two_runs_racing_on_one_job_folder_lose_and_duplicate_nothing(tmp_path, 
 
 def test_a_corrupt_trials_file_is_moved_aside_and_rerun(tmp_path):
     sweep = tmp_path / "sweep"
-    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}"]
+    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}", IN_PROCESS]
     assert pathbench_cli(*args, cwd=tmp_path).returncode == 0
     before = load_sweep(sweep)
     bad, good = sorted(p for p in sweep.iterdir() if (p / TRIALS_FILE).exists())
@@ -141,6 +145,7 @@ def test_a_planner_past_the_memory_limit_is_a_memory_row_and_the_sweep_goes_on(t
     sweep = tmp_path / "sweep"
     res = pathbench_cli("-m", "planner=pb_memory_hog,astar", "env=env1", "runner.trials=6",
                         "runner.progress=false", "runner.memory_limit_mb=1024",
+                        "runner.n_jobs=1", IN_PROCESS,  # one hog at a time, as 2 jobs x 1 worker
                         f"hydra.sweep.dir={sweep}", cwd=tmp_path, env=plugin_env)
     assert res.returncode == 0, res.stderr[-3000:]
     trials = load_sweep(sweep)

@@ -37,10 +37,12 @@ def test_importing_the_report_loads_no_planner_kernel_or_simulator():
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real multirun: aco (stochastic) on env1, with the planner's defaults left implicit."""
+    """A real multirun: aco (stochastic) on env1, with the planner's defaults left implicit;
+    its jobs one after the other in the command's process (hydra/launcher=basic)."""
     root = tmp_path_factory.mktemp("sweep")
     run = pathbench_cli("-m", "planner=aco", "env=env1,env2", "runner.trials=4",
-                        "planner.params.n_iterations=5", f"hydra.sweep.dir={root}", cwd=root)
+                        "planner.params.n_iterations=5", f"hydra.sweep.dir={root}",
+                        "hydra/launcher=basic", cwd=root)
     assert run.returncode == 0, run.stderr
     return root
 
@@ -60,22 +62,18 @@ def test_end_of_run_report_and_tuning_give_the_same_summary(sweep: Path):
 
 
 def test_explicit_defaults_are_the_same_configuration_and_resume_runs_nothing(tmp_path: Path):
-    implicit = pathbench_cli("planner=astar", "env=env1", "runner.trials=2",
-                             f"hydra.run.dir={tmp_path}/a", cwd=tmp_path)
-    assert implicit.returncode == 0, implicit.stderr
-    explicit = pathbench_cli("planner=sync_bidir_astar", "env=env1", "runner.trials=2",
-                             "planner.params.min_cos=0.0", f"hydra.run.dir={tmp_path}/b",
+    common = ["planner=sync_bidir_astar", "env=env1", "runner.trials=2",
+              "runner.backend=sequential"]  # the identity, not the workers, is tested here
+    explicit = pathbench_cli(*common, "planner.params.min_cos=0.0", f"hydra.run.dir={tmp_path}/b",
                              cwd=tmp_path)
-    default = pathbench_cli("planner=sync_bidir_astar", "env=env1", "runner.trials=2",
-                            f"hydra.run.dir={tmp_path}/c", cwd=tmp_path)
+    default = pathbench_cli(*common, f"hydra.run.dir={tmp_path}/c", cwd=tmp_path)
     assert explicit.returncode == 0 and default.returncode == 0, explicit.stderr
     b, c = read_trials(tmp_path / "b"), read_trials(tmp_path / "c")
     assert set(b["config_id"]) == set(c["config_id"]) and b["config_id"].nunique() == 1
     assert json.loads(b["planner_params"].iloc[0]) == json.loads(c["planner_params"].iloc[0])
     assert "min_cos" in json.loads(c["planner_params"].iloc[0])  # the resolved parameters
     # the other spelling, into the same folder: nothing left to run
-    again = pathbench_cli("planner=sync_bidir_astar", "env=env1", "runner.trials=2",
-                          "planner.params.min_cos=0.0", f"hydra.run.dir={tmp_path}/c",
+    again = pathbench_cli(*common, "planner.params.min_cos=0.0", f"hydra.run.dir={tmp_path}/c",
                           cwd=tmp_path)
     assert again.returncode == 0, again.stderr
     assert "0 trials run, 2 already recorded" in again.stdout
