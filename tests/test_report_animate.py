@@ -22,7 +22,8 @@ from pathbench.results import load_sweep
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("animate")
-    common = ["runner.trials=1", "runner.progress=false"]
+    common = ["runner.trials=1", "runner.progress=false",
+              "runner.backend=sequential"]  # what is animated, not how the trials ran
     _run("pathbench", "planner=astar_replan", "env=dyn_env1", *common, "hydra.run.dir=dyn",
          cwd=root)
     _run("pathbench", "planner=dijkstra", "env=movingai", "env.select.n=2", *common,
@@ -50,13 +51,17 @@ def test_every_successful_replan_is_in_the_record(runs):
 
 
 def test_a_search_animates_its_expansions_in_order(runs):
-    file, frames, row = animate_trial(runs / "static", "scenario_id=1", runs / "search.gif",
+    file, frames, row = animate_trial(runs / "static", "scenario_id=0", runs / "search.gif",
                                       max_frames=30)  # the CLI call below draws the default
     assert frames == len(expansion_batches(int(row["expansions"]), max_frames=30))
     assert Image.open(file).n_frames == frames
-    default = _run("pathbench.report.cli", "static", "--animate", "planner=dijkstra", cwd=runs)
-    assert "static/report/animations/dijkstra_movingai_random-32-32-20_s0_t0.gif" in (
-        default.stdout)
+    # scenario 1: about 110 expansions, one frame each (scenario 0's 783 fill the 200 frames)
+    default = _run("pathbench.report.cli", "static", "--animate", "planner=dijkstra,scenario_id=1",
+                   cwd=runs)
+    row = load_sweep(runs / "static").query("scenario_id == 1").iloc[0]
+    expected = len(expansion_batches(int(row["expansions"])))
+    assert (f"{expected} frames -> static/report/animations/"
+            f"dijkstra_movingai_random-32-32-20_s1_t0.gif") in default.stdout
 
 
 def test_a_bad_selector_is_one_line(runs):
