@@ -27,6 +27,12 @@ def pathbench_cli(*args: str, cwd: Path, env: dict | None = None) -> subprocess.
                           capture_output=True, text=True, timeout=600)
 
 
+# For the tests of what a job writes, not of how jobs and trials are spread: the jobs one
+# after the other and their trials in the command's own process (the small multirun, the
+# single run, the plugin planner and the README keep the default launcher and workers).
+IN_PROCESS = ("hydra/launcher=basic", "runner.backend=sequential")
+
+
 def _options(group: str) -> list[str]:
     return sorted(p.stem for p in (config_dir() / group).glob("*.yaml"))
 
@@ -171,7 +177,7 @@ def test_a_labelled_planner_config_is_its_own_row(tmp_path):
     sweep = tmp_path / "sweep"
     res = pathbench_cli(f"--config-dir={tmp_path / 'user_conf'}",
                         "planner=sync_bidir_astar,sync_loose", "env=env1", "runner.trials=1",
-                        f"hydra.sweep.dir={sweep}", "hydra/launcher=basic", cwd=tmp_path)
+                        f"hydra.sweep.dir={sweep}", *IN_PROCESS, cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     trials = load_sweep(sweep).set_index("planner")
     assert set(trials.index) == {"sync_bidir_astar", "sync_loose"}
@@ -185,7 +191,7 @@ def test_a_labelled_planner_config_is_its_own_row(tmp_path):
 def test_smoothing_applies_from_the_command_line(tmp_path):
     out = tmp_path / "run"
     res = pathbench_cli("planner=astar", "env=env1", "runner.trials=1", "smooth=bspline",
-                        f"hydra.run.dir={out}", cwd=tmp_path)
+                        "runner.backend=sequential", f"hydra.run.dir={out}", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     row = load_sweep(out).iloc[0]
     assert row["status"] == "ok" and '"smoothed": true' in row["info"]

@@ -20,6 +20,7 @@ FAST = ["env=env1", "runner.trials=2", "runner.timeout_s=1", "runner.progress=fa
 # of what a job does with its folder or its workers, not of how the launcher spreads jobs
 # (the faulty planners' multirun keeps the default launcher).
 IN_PROCESS = "hydra/launcher=basic"
+SEQUENTIAL = "runner.backend=sequential"  # the trials too: for a test of the job's folder
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +91,8 @@ def test_two_runs_racing_on_one_job_folder_lose_and_duplicate_nothing(tmp_path, 
 
 def test_a_corrupt_trials_file_is_moved_aside_and_rerun(tmp_path):
     sweep = tmp_path / "sweep"
-    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}", IN_PROCESS]
+    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}", IN_PROCESS,
+            SEQUENTIAL]
     assert pathbench_cli(*args, cwd=tmp_path).returncode == 0
     before = load_sweep(sweep)
     bad, good = sorted(p for p in sweep.iterdir() if (p / TRIALS_FILE).exists())
@@ -117,7 +119,7 @@ def test_a_corrupt_trials_file_is_moved_aside_and_rerun(tmp_path):
 
 def test_an_empty_trials_file_is_moved_aside_too(tmp_path):
     out = tmp_path / "run"
-    args = ["planner=astar", *FAST, f"hydra.run.dir={out}"]
+    args = ["planner=astar", *FAST, SEQUENTIAL, f"hydra.run.dir={out}"]
     out.mkdir()
     (out / TRIALS_FILE).write_bytes(b"")
     res = pathbench_cli(*args, cwd=tmp_path)

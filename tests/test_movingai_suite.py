@@ -127,7 +127,7 @@ def test_a_two_map_suite_gives_two_rows_in_the_summary_and_the_report(tmp_path, 
     command = [sys.executable, "-m", "pathbench", "-m", "planner=astar", "env=movingai",
                f"env.suite={folder}/*.map", "env.select.n=4", "runner.trials=1",
                "runner.progress=false", f"hydra.sweep.dir={sweep}",
-               "hydra/launcher=basic"]  # its one job in the command's process
+               "hydra/launcher=basic", "runner.backend=sequential"]  # all in one process
     res = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=900,
                          env=dict(os.environ))
     assert res.returncode == 0, res.stderr

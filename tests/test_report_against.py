@@ -15,7 +15,7 @@ import pytest
 from cli_run import run_module as _run
 
 ACO = ["planner=aco", "env=movingai", "runner.trials=1", "planner.params.n_ants=5",
-       "runner.progress=false"]
+       "runner.progress=false", "runner.backend=sequential"]  # the report is tested, not the run
 
 
 @pytest.fixture(scope="module")
