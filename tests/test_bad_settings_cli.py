@@ -163,7 +163,8 @@ def test_a_label_with_dotdot_in_a_multirun_fails_before_any_job(tmp_path):
 
 @pytest.mark.parametrize(("module", "expected"), [
     ("pathbench", ["examples:", "pathbench planner=astar env=env1", "planner:", "astar",
-                   "env1", "experiment:", "paper_static", "--hydra-help", "A config is code"]),
+                   "env1", "experiment:", "paper_static", "--hydra-help", "A config is code",
+                   "--dry-run", "pathbench list planners", "pathbench describe aco"]),
     ("pathbench.tune", ["examples:", "study:", "tiny", "sampler:", "tpe", "--export",
                         "--hydra-help", "A config is code"]),
     ("pathbench.report.cli", ["examples:", "pathbench-report SWEEP --no-figures", "--paper"]),

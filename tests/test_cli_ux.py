@@ -1,5 +1,6 @@
 """The pathbench command for its users: --dry-run counts, the sweep's progress line, the
-first-run compile notice, ``list`` / ``describe``, and ``planner=all`` with --config-dir."""
+first-run compile notice, ``list`` / ``describe``, and ``planner=all`` with --config-dir
+(what ``--help`` says: test_bad_settings_cli.test_help_of_every_command)."""
 
 from __future__ import annotations
 
@@ -128,13 +129,6 @@ def test_describe_an_unknown_planner_is_one_line(tmp_path):
     assert res.returncode == 2 and res.stdout == ""
     assert res.stderr.count("\n") == 1
     assert res.stderr.startswith("pathbench: error: no planner named 'acoo'; did you mean 'aco'")
-
-
-def test_help_names_the_subcommands_and_dry_run(tmp_path):
-    res = pathbench("--help", cwd=tmp_path)
-    assert res.returncode == 0
-    for text in ("--dry-run", "pathbench list planners", "pathbench describe aco"):
-        assert text in res.stdout
 
 
 def test_a_tuned_config_joins_planner_all_only_with_its_config_dir(tmp_path):
