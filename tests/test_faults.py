@@ -15,7 +15,8 @@ from test_cli import pathbench_cli
 
 from pathbench.results import LOCK_FILE, TRIALS_FILE, load_sweep
 
-FAST = ["env=env1", "runner.trials=2", "runner.timeout_s=1", "runner.progress=false"]
+QUICK = ["env=env1", "runner.timeout_s=1", "runner.progress=false"]
+FAST = [*QUICK, "runner.trials=2"]
 # A multirun whose jobs run one after the other in the command's own process: for the tests
 # of what a job does with its folder or its workers, not of how the launcher spreads jobs
 # (the faulty planners' multirun keeps the default launcher).
@@ -44,7 +45,9 @@ EXPECTED = {
 
 def test_a_multirun_with_faulty_planners_stores_every_row(tmp_path, plugin_env):
     sweep = tmp_path / "sweep"
-    res = pathbench_cli("-m", f"planner=astar,{','.join(EXPECTED)}", *FAST,
+    # one trial each: every fault's row (the pool going on after a fault in the same job:
+    # test_runner.test_a_crashed_worker_is_recorded_and_the_rest_goes_on and the hang tests)
+    res = pathbench_cli("-m", f"planner=astar,{','.join(EXPECTED)}", *QUICK, "runner.trials=1",
                         "runner.warmup_timeout_s=3", f"hydra.sweep.dir={sweep}", cwd=tmp_path,
                         env=plugin_env)
     assert res.returncode == 0, res.stderr[-3000:]
@@ -52,7 +55,7 @@ def test_a_multirun_with_faulty_planners_stores_every_row(tmp_path, plugin_env):
     scenarios = trials.loc[trials["planner"] == "astar", "scenario_id"].nunique()
     counts = trials.groupby("planner").size()
     assert set(counts.index) == {"astar", *EXPECTED}
-    assert (counts == 2 * scenarios).all()
+    assert (counts == scenarios).all()
     assert set(trials.loc[trials["planner"] == "astar", "status"]) == {"ok"}
     for planner, (status, words) in EXPECTED.items():
         rows = trials[trials["planner"] == planner]
