@@ -1,4 +1,5 @@
-"""The pathbench command end to end: configs compose, sweeps write parquet, resume, bad input."""
+"""The pathbench command end to end: configs compose, sweeps write parquet, resume (bad input:
+test_bad_settings_cli.py)."""
 
 from __future__ import annotations
 
@@ -24,6 +25,12 @@ def pathbench_cli(*args: str, cwd: Path, env: dict | None = None) -> subprocess.
     full_env = {**os.environ, **(env or {})}
     return subprocess.run([sys.executable, "-m", "pathbench", *args], cwd=cwd, env=full_env,
                           capture_output=True, text=True, timeout=600)
+
+
+# For the tests of what a job writes, not of how jobs and trials are spread: the jobs one
+# after the other and their trials in the command's own process (the small multirun, the
+# single run, the plugin planner and the README keep the default launcher and workers).
+IN_PROCESS = ("hydra/launcher=basic", "runner.backend=sequential")
 
 
 def _options(group: str) -> list[str]:
@@ -90,13 +97,9 @@ def test_all_expands_to_every_option_and_turns_on_multirun():
     assert expand_arguments(["-m", "env=all"]).count("-m") == 1
 
 
-def test_small_multirun_end_to_end_then_resume(tmp_path):
-    sweep = tmp_path / "sweep"
-    args = ["planner=astar,dijkstra", "env=movingai,random", "runner.trials=3",
-            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}",
-            "runner.progress=false"]
-    first = pathbench_cli(*args, cwd=tmp_path)
-    assert first.returncode == 0, first.stderr
+def test_small_multirun_end_to_end_then_resume(small_sweep):
+    """conftest.small_sweep: astar and dijkstra (and pio, which runs nothing on static envs)."""
+    sweep, first = small_sweep.sweep, small_sweep.run
     trials = load_sweep(sweep)
     assert len(trials) == 2 * 2 * 2 * 3  # planners x envs x scenarios x trials
     assert set(trials["status"]) == {"ok"}
@@ -110,7 +113,7 @@ def test_small_multirun_end_to_end_then_resume(tmp_path):
     kept = [*sweep.glob("*/trials.parquet"), *sweep.glob("*/manifest.json"),
             *sweep.glob("*/resolved_config.yaml"), sweep / "summary.md", sweep / "report/README.md"]
     mtimes = {f: f.stat().st_mtime_ns for f in kept}
-    again = pathbench_cli(*args, cwd=tmp_path)
+    again = pathbench_cli(*small_sweep.args, cwd=small_sweep.cwd)
     assert again.returncode == 0, again.stderr
     assert again.stdout.count("0 trials run, 6 already recorded") == 4
     assert "is up to date" in again.stdout  # the report is not rendered again
@@ -125,21 +128,6 @@ def test_single_run_writes_trials_and_summary(tmp_path):
     assert res.returncode == 0, res.stderr
     assert len(load_sweep(out)) == 6
     assert "| movingai/random-32-32-20 | astar" in res.stdout
-
-
-@pytest.mark.parametrize(("args", "message"), [
-    (["planner=astr"], "Could not find 'planner/astr'"),
-    (["env=env9"], "Could not find 'env/env9'"),
-    (["planner=astar", "+planner.params.n_ants=-3"], "planner 'astar' has no parameter 'n_ants'"),
-    (["env=movingai", "env.map=/no/such.map"], "env.map = '/no/such.map': no such file"),
-    (["env=movingai", "env.select.mode=most"], "env.select.mode = 'most' is not allowed"),
-    (["env=random", "env.params.density=1.5"], "density"),
-])
-def test_bad_configuration_fails_before_any_trial(tmp_path, args, message):
-    res = pathbench_cli(*args, f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
-    assert res.returncode != 0
-    assert message in res.stderr + res.stdout
-    assert not list(tmp_path.rglob("trials.parquet"))
 
 
 def test_third_party_planner_and_config_dir(tmp_path):
@@ -189,7 +177,7 @@ def test_a_labelled_planner_config_is_its_own_row(tmp_path):
     sweep = tmp_path / "sweep"
     res = pathbench_cli(f"--config-dir={tmp_path / 'user_conf'}",
                         "planner=sync_bidir_astar,sync_loose", "env=env1", "runner.trials=1",
-                        f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+                        f"hydra.sweep.dir={sweep}", *IN_PROCESS, cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     trials = load_sweep(sweep).set_index("planner")
     assert set(trials.index) == {"sync_bidir_astar", "sync_loose"}
@@ -203,7 +191,7 @@ def test_a_labelled_planner_config_is_its_own_row(tmp_path):
 def test_smoothing_applies_from_the_command_line(tmp_path):
     out = tmp_path / "run"
     res = pathbench_cli("planner=astar", "env=env1", "runner.trials=1", "smooth=bspline",
-                        f"hydra.run.dir={out}", cwd=tmp_path)
+                        "runner.backend=sequential", f"hydra.run.dir={out}", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     row = load_sweep(out).iloc[0]
     assert row["status"] == "ok" and '"smoothed": true' in row["info"]

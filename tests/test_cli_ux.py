@@ -1,10 +1,10 @@
 """The pathbench command for its users: --dry-run counts, the sweep's progress line, the
-first-run compile notice, ``list`` / ``describe``, and ``planner=all`` with --config-dir."""
+first-run compile notice, ``list`` / ``describe``, and ``planner=all`` with --config-dir
+(what ``--help`` says: test_bad_settings_cli.test_help_of_every_command)."""
 
 from __future__ import annotations
 
 import io
-import json
 import os
 import re
 import subprocess
@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from pathbench.cli import expand_arguments
+from pathbench.dry_run import count_jobs
 from pathbench.planners import list_planners, planner_class
 from pathbench.progress import PlainProgress, plain_line
 from pathbench.resources import config_dir
@@ -27,32 +28,25 @@ def pathbench(*args: str, cwd: Path, env: dict | None = None) -> subprocess.Comp
                           timeout=900)
 
 
-def test_dry_run_counts_are_the_real_runs_rows(tmp_path):
+def test_dry_run_counts_are_the_real_runs_rows(small_sweep):
     """Every job's count equals the rows its trials.parquet holds after the run; a planner
-    that does not apply counts 0; run again, everything is "already recorded"."""
-    sweep = tmp_path / "sweep"
-    args = ["planner=astar,pio", "env=movingai,random", "runner.trials=2",
-            "env.select.mode=first", "env.select.n=2", f"hydra.sweep.dir={sweep}"]
-    dry = pathbench("--dry-run", *args, cwd=tmp_path)
-    assert dry.returncode == 0, dry.stderr
-    assert not sweep.exists()  # a dry run writes nothing
+    that does not apply counts 0; run again, everything is "already recorded"
+    (conftest.small_sweep: the dry run, then the run)."""
+    dry, run, sweep = small_sweep.dry, small_sweep.run, small_sweep.sweep
+    assert not small_sweep.dry_wrote  # a dry run writes nothing
     assert dry.stdout.splitlines()[-1] == (
-        "dry run: 4 jobs, 8 trials (8 to run, 0 already recorded); nothing was run")
+        "dry run: 6 jobs, 24 trials (24 to run, 0 already recorded); nothing was run")
     assert "0 trials (pio does not apply to static env movingai)" in dry.stdout
-    counts = json.loads(subprocess.run(
-        [sys.executable, "-m", "pathbench.dry_run", *args], cwd=tmp_path, capture_output=True,
-        text=True, check=True).stdout)
+    counts = count_jobs(expand_arguments(list(small_sweep.args)))  # the dry run's, per job
 
-    run = pathbench(*args, cwd=tmp_path)
-    assert run.returncode == 0, run.stderr
     rows = load_sweep(sweep).groupby("job").size().to_dict()
-    assert {j["subdir"]: j["trials"] for j in counts if j["trials"]} == rows
-    assert "sweep: 8/8 trials (100%)" in run.stderr  # the sweep's one line, off a terminal
+    assert {j.subdir: j.trials for j in counts if j.trials} == rows
+    assert "sweep: 24/24 trials (100%)" in run.stderr  # the sweep's one line, off a terminal
     assert "@" not in run.stderr  # no job's own progress line
 
-    again = pathbench("--dry-run", *args, cwd=tmp_path)
+    again = pathbench("--dry-run", *small_sweep.args, cwd=small_sweep.cwd)
     assert again.stdout.splitlines()[-1] == (
-        "dry run: 4 jobs, 8 trials (0 to run, 8 already recorded); nothing was run")
+        "dry run: 6 jobs, 24 trials (0 to run, 24 already recorded); nothing was run")
 
 
 def test_dry_run_of_a_single_run_and_of_a_bad_setting(tmp_path):
@@ -135,13 +129,6 @@ def test_describe_an_unknown_planner_is_one_line(tmp_path):
     assert res.returncode == 2 and res.stdout == ""
     assert res.stderr.count("\n") == 1
     assert res.stderr.startswith("pathbench: error: no planner named 'acoo'; did you mean 'aco'")
-
-
-def test_help_names_the_subcommands_and_dry_run(tmp_path):
-    res = pathbench("--help", cwd=tmp_path)
-    assert res.returncode == 0
-    for text in ("--dry-run", "pathbench list planners", "pathbench describe aco"):
-        assert text in res.stdout
 
 
 def test_a_tuned_config_joins_planner_all_only_with_its_config_dir(tmp_path):

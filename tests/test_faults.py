@@ -15,7 +15,13 @@ from test_cli import pathbench_cli
 
 from pathbench.results import LOCK_FILE, TRIALS_FILE, load_sweep
 
-FAST = ["env=env1", "runner.trials=2", "runner.timeout_s=1", "runner.progress=false"]
+QUICK = ["env=env1", "runner.timeout_s=1", "runner.progress=false"]
+FAST = [*QUICK, "runner.trials=2"]
+# A multirun whose jobs run one after the other in the command's own process: for the tests
+# of what a job does with its folder or its workers, not of how the launcher spreads jobs
+# (the faulty planners' multirun keeps the default launcher).
+IN_PROCESS = "hydra/launcher=basic"
+SEQUENTIAL = "runner.backend=sequential"  # the trials too: for a test of the job's folder
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +45,9 @@ EXPECTED = {
 
 def test_a_multirun_with_faulty_planners_stores_every_row(tmp_path, plugin_env):
     sweep = tmp_path / "sweep"
-    res = pathbench_cli("-m", f"planner=astar,{','.join(EXPECTED)}", *FAST,
+    # one trial each: every fault's row (the pool going on after a fault in the same job:
+    # test_runner.test_a_crashed_worker_is_recorded_and_the_rest_goes_on and the hang tests)
+    res = pathbench_cli("-m", f"planner=astar,{','.join(EXPECTED)}", *QUICK, "runner.trials=1",
                         "runner.warmup_timeout_s=3", f"hydra.sweep.dir={sweep}", cwd=tmp_path,
                         env=plugin_env)
     assert res.returncode == 0, res.stderr[-3000:]
@@ -47,7 +55,7 @@ def test_a_multirun_with_faulty_planners_stores_every_row(tmp_path, plugin_env):
     scenarios = trials.loc[trials["planner"] == "astar", "scenario_id"].nunique()
     counts = trials.groupby("planner").size()
     assert set(counts.index) == {"astar", *EXPECTED}
-    assert (counts == 2 * scenarios).all()
+    assert (counts == scenarios).all()
     assert set(trials.loc[trials["planner"] == "astar", "status"]) == {"ok"}
     for planner, (status, words) in EXPECTED.items():
         rows = trials[trials["planner"] == planner]
@@ -86,7 +94,8 @@ def test_two_runs_racing_on_one_job_folder_lose_and_duplicate_nothing(tmp_path, 
 
 def test_a_corrupt_trials_file_is_moved_aside_and_rerun(tmp_path):
     sweep = tmp_path / "sweep"
-    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}"]
+    args = ["-m", "planner=astar,dijkstra", *FAST, f"hydra.sweep.dir={sweep}", IN_PROCESS,
+            SEQUENTIAL]
     assert pathbench_cli(*args, cwd=tmp_path).returncode == 0
     before = load_sweep(sweep)
     bad, good = sorted(p for p in sweep.iterdir() if (p / TRIALS_FILE).exists())
@@ -113,7 +122,7 @@ def test_a_corrupt_trials_file_is_moved_aside_and_rerun(tmp_path):
 
 def test_an_empty_trials_file_is_moved_aside_too(tmp_path):
     out = tmp_path / "run"
-    args = ["planner=astar", *FAST, f"hydra.run.dir={out}"]
+    args = ["planner=astar", *FAST, SEQUENTIAL, f"hydra.run.dir={out}"]
     out.mkdir()
     (out / TRIALS_FILE).write_bytes(b"")
     res = pathbench_cli(*args, cwd=tmp_path)
@@ -141,6 +150,7 @@ def test_a_planner_past_the_memory_limit_is_a_memory_row_and_the_sweep_goes_on(t
     sweep = tmp_path / "sweep"
     res = pathbench_cli("-m", "planner=pb_memory_hog,astar", "env=env1", "runner.trials=6",
                         "runner.progress=false", "runner.memory_limit_mb=1024",
+                        "runner.n_jobs=1", IN_PROCESS,  # one hog at a time, as 2 jobs x 1 worker
                         f"hydra.sweep.dir={sweep}", cwd=tmp_path, env=plugin_env)
     assert res.returncode == 0, res.stderr[-3000:]
     trials = load_sweep(sweep)
