@@ -113,7 +113,10 @@ def test_bad_setting_exits_2_with_one_line(results, index, argv, expected):
     res = found[index]
     assert res["code"] == 2, res
     assert "Traceback" not in res["stderr"]
-    lines = res["stderr"].strip().splitlines()
+    # a job's own check fails after the run began: a cold numba cache's compile notice
+    # (pathbench.jit_cache) may stand before the error
+    lines = [line for line in res["stderr"].strip().splitlines()
+             if not line.startswith("compiling kernels (first run only")]
     assert len(lines) == 1 and lines[0].startswith("pathbench: error: "), res["stderr"]
     for text in expected:
         assert text in lines[0]
