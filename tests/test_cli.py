@@ -28,9 +28,9 @@ def pathbench_cli(*args: str, cwd: Path, env: dict | None = None) -> subprocess.
 
 
 # For the tests of what a job writes, not of how jobs and trials are spread: the jobs one
-# after the other and their trials in the command's own process (the small multirun, the
-# single run, the plugin planner and the README keep the default launcher and workers).
-IN_PROCESS = ("hydra/launcher=basic", "runner.backend=sequential")
+# after the other and their trials in the command's own process, no progress line (the small
+# multirun, the single run, the plugin planner and the README keep the defaults).
+IN_PROCESS = ("hydra/launcher=basic", "runner.backend=sequential", "runner.progress=false")
 
 
 def _options(group: str) -> list[str]:

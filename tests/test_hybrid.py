@@ -211,7 +211,7 @@ def test_a_sweep_sets_the_global_stage_of_every_pipeline_through_the_cli(tmp_pat
         [sys.executable, "-m", "pathbench", "-m", "experiment=paper_dynamic",
          "planner=hybrid,astar", "env=dyn_env1", "global_planner=astar,aco_improved",
          "runner.trials=1", f"hydra.sweep.dir={out}", "hydra/launcher=basic",
-         "runner.backend=sequential"],
+         "runner.backend=sequential", "runner.progress=false"],
         cwd=tmp_path, env=dict(os.environ), capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr[-2000:]
     rows = pd.concat([pd.read_parquet(p) for p in out.glob("*/trials.parquet")])

@@ -42,7 +42,7 @@ def sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("sweep")
     run = pathbench_cli("-m", "planner=aco", "env=env1,env2", "runner.trials=4",
                         "planner.params.n_iterations=5", f"hydra.sweep.dir={root}",
-                        "hydra/launcher=basic", cwd=root)
+                        "hydra/launcher=basic", "runner.progress=false", cwd=root)
     assert run.returncode == 0, run.stderr
     return root
 
@@ -146,7 +146,7 @@ def test_a_movingai_env_key_names_its_map():
 def test_isolated_timing_runs_timed_jobs_one_at_a_time(tmp_path: Path):
     run = pathbench_cli("-m", "planner=astar,theta_star,jps", "env=env1", "runner.trials=30",
                         "runner.timing=isolated", "hydra.launcher.n_jobs=3",
-                        f"hydra.sweep.dir={tmp_path}", cwd=tmp_path)
+                        "runner.progress=false", f"hydra.sweep.dir={tmp_path}", cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     windows = []
     for job in sorted(p for p in tmp_path.iterdir() if (p / "trials.parquet").exists()):
