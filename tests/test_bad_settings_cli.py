@@ -61,12 +61,12 @@ BAD_SETTINGS = [
 ]
 
 # A generator's own check runs when the job builds its env: Hydra has made the job's folder
-# by then (no trial runs); these cases run with their own hydra.run.dir / hydra.sweep.dir.
+# by then (no trial runs), and on a cold numba cache the compile notice came first; these
+# cases run with their own hydra.run.dir / hydra.sweep.dir.
 BAD_IN_A_JOB = [
     (["env=random", "env.params.density=1.5"],
      ["uniform_random: density=1.5 is outside the allowed range [0, 1)"]),
 ]
-CASES = BAD_SETTINGS + BAD_IN_A_JOB
 
 DRIVER = textwrap.dedent("""
     import contextlib, io, json, sys
@@ -95,7 +95,8 @@ def _where(tmp: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory) -> tuple[list[dict], Path]:
-    """Every case of CASES through ``pathbench.cli.main`` in one fresh process."""
+    """Every case of BAD_SETTINGS and BAD_IN_A_JOB through ``pathbench.cli.main`` in one
+    fresh process."""
     tmp = tmp_path_factory.mktemp("bad_settings")
     cases = [[*argv, *_where(tmp)] for argv, _ in BAD_SETTINGS]
     cases += [[*argv, *_where(tmp / "in_a_job")] for argv, _ in BAD_IN_A_JOB]
@@ -106,8 +107,8 @@ def results(tmp_path_factory) -> tuple[list[dict], Path]:
 
 
 @pytest.mark.parametrize(("index", "argv", "expected"),
-                         [(i, a, e) for i, (a, e) in enumerate(CASES)],
-                         ids=[" ".join(a) for a, _ in CASES])
+                         [(i, a, e) for i, (a, e) in enumerate(BAD_SETTINGS)],
+                         ids=[" ".join(a) for a, _ in BAD_SETTINGS])
 def test_bad_setting_exits_2_with_one_line(results, index, argv, expected):
     found, _ = results
     res = found[index]
@@ -117,6 +118,19 @@ def test_bad_setting_exits_2_with_one_line(results, index, argv, expected):
     assert len(lines) == 1 and lines[0].startswith("pathbench: error: "), res["stderr"]
     for text in expected:
         assert text in lines[0]
+
+
+@pytest.mark.parametrize(("index", "argv", "expected"),
+                         [(len(BAD_SETTINGS) + i, a, e) for i, (a, e) in enumerate(BAD_IN_A_JOB)],
+                         ids=[" ".join(a) for a, _ in BAD_IN_A_JOB])
+def test_bad_setting_found_by_the_job_exits_2_with_its_line_last(results, index, argv, expected):
+    res = results[0][index]
+    assert res["code"] == 2, res
+    assert "Traceback" not in res["stderr"]
+    last = res["stderr"].strip().splitlines()[-1]
+    assert last.startswith("pathbench: error: "), res["stderr"]
+    for text in expected:
+        assert text in last
 
 
 def test_no_bad_setting_made_a_job_folder_or_ran_a_trial(results):
