@@ -26,8 +26,8 @@ def runs(tmp_path_factory) -> Path:
               "runner.backend=sequential"]  # what is animated, not how the trials ran
     _run("pathbench", "planner=astar_replan", "env=dyn_env1", *common, "hydra.run.dir=dyn",
          cwd=root)
-    _run("pathbench", "planner=dijkstra", "env=movingai", "env.select.n=2", *common,
-         "hydra.run.dir=static", cwd=root)
+    _run("pathbench", "planner=dijkstra", "env=movingai", "env.select.n=9", *common,
+         "hydra.run.dir=static", cwd=root)  # scenario 0: 783 expansions, scenario 8: 15
     return root
 
 
@@ -55,13 +55,14 @@ def test_a_search_animates_its_expansions_in_order(runs):
                                       max_frames=30)  # the CLI call below draws the default
     assert frames == len(expansion_batches(int(row["expansions"]), max_frames=30))
     assert Image.open(file).n_frames == frames
-    # scenario 1: about 110 expansions, one frame each (scenario 0's 783 fill the 200 frames)
-    default = _run("pathbench.report.cli", "static", "--animate", "planner=dijkstra,scenario_id=1",
+    # a short search, one frame per expansion (scenario 0's 783 would fill the 200 frames)
+    default = _run("pathbench.report.cli", "static", "--animate", "planner=dijkstra,scenario_id=8",
                    cwd=runs)
-    row = load_sweep(runs / "static").query("scenario_id == 1").iloc[0]
+    row = load_sweep(runs / "static").query("scenario_id == 8").iloc[0]
     expected = len(expansion_batches(int(row["expansions"])))
+    assert expected == int(row["expansions"]) + 1
     assert (f"{expected} frames -> static/report/animations/"
-            f"dijkstra_movingai_random-32-32-20_s1_t0.gif") in default.stdout
+            f"dijkstra_movingai_random-32-32-20_s8_t0.gif") in default.stdout
 
 
 def test_a_bad_selector_is_one_line(runs):
