@@ -150,7 +150,7 @@ def test_a_planner_past_the_memory_limit_is_a_memory_row_and_the_sweep_goes_on(t
     sweep = tmp_path / "sweep"
     res = pathbench_cli("-m", "planner=pb_memory_hog,astar", "env=env1", "runner.trials=6",
                         "runner.progress=false", "runner.memory_limit_mb=1024",
-                        "runner.n_jobs=1", IN_PROCESS,  # one hog at a time, as 2 jobs x 1 worker
+                        "runner.n_jobs=1", IN_PROCESS,  # one hog at a time (1 job x 1 worker)
                         f"hydra.sweep.dir={sweep}", cwd=tmp_path, env=plugin_env)
     assert res.returncode == 0, res.stderr[-3000:]
     trials = load_sweep(sweep)
