@@ -12,7 +12,6 @@ computed by one of them.
 
 from __future__ import annotations
 
-import hashlib
 import math
 import weakref
 from collections.abc import Mapping, Sequence
@@ -96,8 +95,10 @@ def query_optima(queries: Sequence[Any], compute_anyangle: bool = True,
     values = _load(wanted)
     computed = 0
     if len(values) < len(wanted):
-        batch = hashlib.sha256("".join(sorted(set(wanted) - set(values))).encode()).hexdigest()
-        with cache.locked(f"optima-{batch[:24]}"):  # a job missing the same entries waits
+        # one lock for the folder's optima: a job missing any entry waits for the one
+        # computing, then reads what it stored (a lock per missing set let a job that
+        # started after some entries were stored compute the rest a second time)
+        with cache.locked("optima"):
             values.update(_load({k: kind for k, kind in wanted.items() if k not in values}))
             computed = _fill(queries, keys, values, n_jobs)
     if wanted and cache.directory() is not None:

@@ -75,6 +75,44 @@ def test_a_changed_map_never_meets_the_old_optimum(cache_dir: Path, capsys) -> N
     assert anyangle == anyangle_optimum(changed.grid, q.start, q.goal) > first[0][1]
 
 
+def test_a_job_arriving_while_another_computes_reads_what_it_stored(
+        cache_dir: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Job A computes four queries' optima; job B asks for the same queries once A has
+    stored the first: B waits for A and computes none (each optimum is computed once)."""
+    import threading
+
+    from pathbench import optima
+
+    queries = [_query(seed) for seed in range(10, 14)]
+    first_stored, b_started = threading.Event(), threading.Event()
+    calls: list[int] = []
+    compute = optima._compute
+
+    def observed(grid, start, goal, anyangle):
+        calls.append(1)
+        if len(calls) == 2:  # A's second query: let B in once the first is stored
+            first_stored.set()
+            b_started.wait(10)
+        return compute(grid, start, goal, anyangle)
+
+    monkeypatch.setattr(optima, "_compute", observed)
+    results = {}
+    a = threading.Thread(target=lambda: results.setdefault("a", query_optima(queries)))
+    a.start()
+    assert first_stored.wait(30)
+
+    def job_b() -> None:
+        b_started.set()
+        results["b"] = query_optima(queries)
+
+    b = threading.Thread(target=job_b)
+    b.start()
+    a.join(60)
+    b.join(60)
+    assert len(calls) == len(queries)  # B computed nothing
+    assert results["a"] == results["b"]
+
+
 def test_generated_maps_are_drawn_once_and_keyed_by_arguments_and_code(
         cache_dir: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     drawn = generate_cached("uniform_random", seed=3, **MAP)
