@@ -292,13 +292,15 @@ def test_a_hung_warm_up_is_recorded_and_poisons_nothing():
     specs = expand_trials(WarmupHangs, {}, TINY_ENV, trials=1, timeout_s=1.0)
     specs += expand_trials(RandomDetour, {}, TINY_ENV, trials=1, timeout_s=1.0)
     t0 = time.monotonic()
-    records = run_trials(specs, n_jobs=1, warmup_timeout_s=1.0)
-    assert time.monotonic() - t0 < 30
+    # 5 s: the other planner's warm-up in the fresh worker loads A*'s kernels, which took
+    # over 1 s at load 8
+    records = run_trials(specs, n_jobs=1, warmup_timeout_s=5.0)
+    assert time.monotonic() - t0 < 40
     by_planner = {}
     for r in records:
         by_planner.setdefault(r["planner"], []).append(r)
     assert [r["status"] for r in by_planner["warmup_hangs"]] == ["timeout", "timeout"]
-    assert all("warm-up (env, planner, JIT) exceeded runner.warmup_timeout_s = 1 s" in r["error"]
+    assert all("warm-up (env, planner, JIT) exceeded runner.warmup_timeout_s = 5 s" in r["error"]
                for r in by_planner["warmup_hangs"])
     assert [r["status"] for r in by_planner["random_detour"]] == ["ok", "ok"]
 
