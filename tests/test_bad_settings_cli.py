@@ -51,6 +51,13 @@ BAD_SETTINGS = [
     (["env=dyn_env1", "env.dynamic.dt=-1"], ["env.dynamic.dt = -1", "(0, inf]"]),
     (["planner=astar", "+planner.params.n_ants=-3"],
      ["planner.params", "planner 'astar' has no parameter 'n_ants'"]),
+    # a key not in the config, without the '+' Hydra asks for: the same checks' line
+    (["runner.trails=2"], ["runner.trails", "did you mean 'trials'", "memory_limit_mb"]),
+    (["planner=aco", "planner.params.n_ant=5"],
+     ["planner 'aco' has no parameter 'n_ant'", "did you mean 'n_ants'"]),
+    (["-m", "planner=astar,aco", "planner.params.n_ant=5"],
+     ["in the job planner=astar", "planner 'astar' has no parameter 'n_ant'"]),
+    (["env=random", "env.params.widht=3"], ["env.params.widht", "did you mean 'width'"]),
     (["planner=astr"], ["Could not find 'planner/astr'", "astar"]),
     (["env=env9"], ["Could not find 'env/env9'", "env1"]),
     (["env=movingai", "env.map=/no/such.map"],

@@ -8,7 +8,9 @@ value of every other swept key (13 + 10 - 1 jobs for ``planner=all env=all``, no
 job costs Hydra about 0.1 s to compose). A bad value, or a bad option file, so fails before
 any job starts; a combination that is bad in one job only (rare: each value passed once)
 fails that job, in one line, when its run_job checks it. Hydra's own composition errors (an
-unknown option, a key not in the config) become one line too.
+unknown option) become one line too; a key not in the config (``runner.trails=2``) is
+composed again as ``+KEY=VALUE``, so the checks' line names the closest key and the allowed
+ones instead of Hydra's advice to append it.
 
 Hydra composes each job from scratch (its defaults tree, every yaml file, the merges: 0.1 s,
 0.4 s under load); jobs that differ in values only (``env.first_seed=0..127``) share that
@@ -21,6 +23,7 @@ from __future__ import annotations
 import copy
 import importlib.util
 import os
+import re
 from collections import Counter
 from collections.abc import Iterator
 from pathlib import Path
@@ -129,9 +132,29 @@ def _configs(config_dir: Path, argv: list[str], config_name: str, task_name: str
                     cfg.hydra.mode = RunMode.MULTIRUN
             yield cfg, concurrent, where, base
     except (HydraException, OmegaConfBaseException) as exc:
+        added = _key_added(argv, exc)
+        if added is not None:  # the checks name the key and the closest one
+            for cfg, _, where, _ in _configs(config_dir, added, config_name, task_name, False):
+                check_config(cfg, where)
         raise ConfigError(one_line(str(exc))) from exc
     finally:
         GlobalHydra.instance().clear()
+
+
+def _key_added(argv: list[str], exc: Exception) -> list[str] | None:
+    """``argv`` with the override Hydra "could not override" (its node has no such key: a
+    typo, as a rule) written ``+KEY=VALUE``, as Hydra advises; None for any other error.
+    Composed so, the job's settings checks say what is wrong with the key, the closest
+    allowed one and all of them, which Hydra's advice alone does not."""
+    from omegaconf.errors import ConfigAttributeError, ConfigKeyError
+
+    match = re.match(r"Could not override '([^']+)'", str(exc))
+    if match is None or not isinstance(exc.__cause__, ConfigAttributeError | ConfigKeyError):
+        return None
+    at = [i for i, a in enumerate(argv) if a.split("=", 1)[0] == match.group(1)]
+    if not at:  # not from the command line (an experiment's sweeper params)
+        return None
+    return [f"+{a}" if i in at else a for i, a in enumerate(argv)]
 
 
 class SweepConfigs:
