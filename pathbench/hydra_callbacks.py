@@ -18,13 +18,15 @@ class SweepSummary(Callback):
     and the full report (``pathbench-report``) into SWEEP/report."""
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        from pathbench.analysis.end_of_run import print_summary
+
         sweep = Path(config.hydra.sweep.dir)
         if written_after_trials(sweep / "report" / "README.md", sweep):
+            print_summary(sweep)  # the saved summary.md, when it is up to date too
             print(f"report: {sweep / 'report'} is up to date (no trial of this sweep is newer)")
             return
-        from pathbench.analysis.end_of_run import print_summary  # pandas, scipy.stats: not
-        from pathbench.analysis.sweep import load  # for a report that is up to date
-        from pathbench.report import write_report
+        from pathbench.analysis.sweep import load  # pandas, scipy.stats: not for a report
+        from pathbench.report import write_report  # that is up to date
 
         try:
             loaded = load(sweep)  # once, for the summary and the report

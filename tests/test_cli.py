@@ -117,6 +117,7 @@ def test_small_multirun_end_to_end_then_resume(small_sweep):
     assert again.returncode == 0, again.stderr
     assert again.stdout.count("0 trials run, 6 already recorded") == 4
     assert "is up to date" in again.stdout  # the report is not rendered again
+    assert (sweep / "summary.md").read_text() in again.stdout  # its table is printed
     assert {f: f.stat().st_mtime_ns for f in kept} == mtimes  # a no-op resume writes nothing
     assert len(load_sweep(sweep)) == len(trials)
 

@@ -95,6 +95,8 @@ def test_a_complete_multirun_launches_nothing_and_a_changed_one_launches(tmp_pat
             f"launched") in again.stdout
     assert again.stdout.count("0 trials run, 1 already recorded") == 4
     assert "is up to date" in again.stdout  # the end of the multirun, as before
+    assert (f"Summary of {sweep} (no trial recorded since it was written):\n"
+            f"{(sweep / 'summary.md').read_text()}") in again.stdout  # the table, as saved
     assert "Launching" not in again.stdout + again.stderr
     assert _files(sweep) == before  # no job folder, .hydra/ file or multirun.yaml touched
 
