@@ -19,7 +19,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from pathbench import cache
-from pathbench.manifest import read_identity
+from pathbench.manifest import read_identity, same_env
 from pathbench.optima import ANYANGLE_MAX_CELLS
 from pathbench.planners.registry import planner_class
 from pathbench.progress import job_progress
@@ -126,7 +126,8 @@ def nothing_left(cfg: DictConfig, out_dir: Path, sweep_dir: Path) -> str | None:
         return None
     job = _job_trials(cfg, resolved_cfg, sweep_dir, 1)
     try:
-        if read_identity(out_dir)["config_id"] != job.config_id:
+        identity = read_identity(out_dir)
+        if identity["config_id"] != job.config_id or not same_env(identity, job.env_digest):
             return None
         with TrialStore(out_dir) as store:
             if any(len(t) for t in trials_left(job, store.keys(), out_dir, sweep_dir)):
@@ -144,7 +145,7 @@ def trials_left(job: JobTrials, held: ResumeKeys, out_dir: Path,
     sweep with the same configuration holds either (the resume rule)."""
     todo = job.missing(held)
     if any(len(t) for t in todo):  # only then look for them in the sweep's other jobs
-        todo = job.missing(held | _recorded_elsewhere(sweep_dir, out_dir, job.config_id))
+        todo = job.missing(held | _recorded_elsewhere(sweep_dir, out_dir, job))
     return todo
 
 
@@ -189,24 +190,25 @@ def _job_line(job: JobTrials, store: TrialStore, left: int) -> str:
             f"recorded; {ok}/{rows} ok -> {store.directory / TRIALS_FILE}")
 
 
-def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, config_id: str) -> ResumeKeys:
-    """Resume keys other job folders of the sweep with the same configuration hold (a
-    re-ordered multirun gives a job another folder); reads each folder's identity file and
-    only the key columns of those with the same configuration."""
+def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, job: JobTrials) -> ResumeKeys:
+    """Resume keys other job folders of the sweep with ``job``'s configuration and env
+    content hold (a re-ordered multirun gives a job another folder); reads each folder's
+    identity file and only the key columns of those with the same configuration."""
     keys = ResumeKeys()
     if sweep_dir is None or not sweep_dir.exists():
         return keys
     mine = out_dir.resolve()
     for manifest in sweep_dir.rglob(MANIFEST_FILE):
-        job = manifest.parent
-        if job.resolve() == mine or not is_job_folder(job):
+        folder = manifest.parent
+        if folder.resolve() == mine or not is_job_folder(folder):
             continue
         try:
-            if read_identity(job)["config_id"] != config_id:
+            identity = read_identity(folder)
+            if identity["config_id"] != job.config_id or not same_env(identity, job.env_digest):
                 continue
-            keys |= resume_keys(job)
+            keys |= resume_keys(folder)
         except SchemaVersionError:
             raise
         except (OSError, ValueError, KeyError) as exc:  # incl. UnreadableTrialsError
-            print(f"resume: left out {job} ({type(exc).__name__}: {exc})")
+            print(f"resume: left out {folder} ({type(exc).__name__}: {exc})")
     return keys

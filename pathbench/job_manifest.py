@@ -18,7 +18,13 @@ import numpy as np
 
 from pathbench import provenance
 from pathbench.errors import PathbenchError
-from pathbench.manifest import encode_map, read_identity, write_identity, write_manifest
+from pathbench.manifest import (
+    encode_map,
+    read_identity,
+    same_env,
+    write_identity,
+    write_manifest,
+)
 from pathbench.optima import configured_status
 from pathbench.results import MANIFEST_FILE
 from pathbench.runner import JobTrials
@@ -85,7 +91,8 @@ def job_manifest(job: JobTrials, env_cfg: Mapping[str, Any],
                for i, q in enumerate(env.queries)]
     return {
         "job": {"planner": job.label, "algorithm": job.planner_cls.name,
-                "config_id": job.config_id, "env": job.env_key, "env_name": env.name,
+                "config_id": job.config_id, "env_digest": job.env_digest,
+                "env": job.env_key, "env_name": env.name,
                 "env_kind": env.kind, "env_source": str(env_cfg.get("source", ""))},
         "planner_params": job.params_json, "env_config": dict(env_cfg),
         "config": dict(config), "maps": maps, "queries": queries,
@@ -119,3 +126,7 @@ def write_job_manifest(out_dir: Path, env_cfg: Mapping[str, Any], config: Mappin
                              f"{old['config_id']} ({old['planner']} on {old['env']}), not "
                              f"{job.config_id} ({job.label} on {job.env_key}): "
                              f"use another output folder")
+    if not same_env(old, job.env_digest):
+        raise JobFolderError(f"{out_dir}: its trials ran on other maps or queries than "
+                             f"{job.label} on {job.env_key} has now (same config: a map or "
+                             f"scenario file changed since?): use another output folder")

@@ -88,6 +88,13 @@ def read_identity(directory: str | os.PathLike) -> dict[str, Any]:
     return content
 
 
+def same_env(identity: Mapping[str, Any], env_digest: str) -> bool:
+    """Did the trials of a job folder (its ``identity``) run on the maps and queries whose
+    digest (``JobTrials.env_digest``) is ``env_digest``? A folder written before env digests
+    is taken to."""
+    return identity.get("env_digest", env_digest) == env_digest
+
+
 def add_run(directory: str | os.PathLike, run: Mapping[str, Any]) -> int:
     """Append one run's provenance to the manifest; returns its index (the rows' ``run``)."""
     content = read_manifest(directory)

@@ -53,7 +53,7 @@ def configured_status(grid: Grid, config: Mapping[str, Any]) -> str:
 _map_digests: weakref.WeakKeyDictionary[Grid, str] = weakref.WeakKeyDictionary()
 
 
-def _map_digest(grid: Grid) -> str:
+def map_digest(grid: Grid) -> str:
     """Hash of a grid's cells, once per Grid object (a map with 1000 queries is hashed once)."""
     if grid not in _map_digests:
         _map_digests[grid] = cache.content_key("cells", "", occupancy=grid.occupancy)
@@ -63,7 +63,7 @@ def _map_digest(grid: Grid) -> str:
 def reference_key(kind: str, grid: Grid, start: Any, goal: Any) -> str:
     """Cache key of the ``kind`` ("octile" or "anyangle") optimum of a query: the map's
     cells, the exact start and goal, and the reference code."""
-    return cache.content_key(kind, cache.code_version(*_CODE), cells=_map_digest(grid),
+    return cache.content_key(kind, cache.code_version(*_CODE), cells=map_digest(grid),
                              start=np.asarray(start, np.float64),
                              goal=np.asarray(goal, np.float64))
 

@@ -15,12 +15,14 @@ import hashlib
 import json
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
+from pathbench import cache
 from pathbench.envs import Environment, Query, build_environment, canonical_json
-from pathbench.optima import ANYANGLE_MAX_CELLS, query_optima
+from pathbench.optima import ANYANGLE_MAX_CELLS, map_digest, query_optima
 from pathbench.planners.base import Planner
 from pathbench.pool import run_supervised
 from pathbench.resume_keys import ResumeKeys
@@ -92,6 +94,16 @@ class JobTrials:
         self.env_seeds = [env_seeds(base_seed, key, q.scenario_id, numbers)
                           for q, key in zip(self.env.queries, self.env_keys, strict=True)]
         self._refs: list[tuple[float, float]] | None = None
+
+    @cached_property
+    def env_digest(self) -> str:
+        """Hash of what the trials run on: every query's map cells, start and goal. The
+        config_id hashes the env's config, which names a map or scenario file but not what
+        it holds: a file edited in place is the same config on another env."""
+        queries = self.env.queries
+        return cache.content_key("env", "", maps=[map_digest(q.grid) for q in queries],
+                                 starts=np.array([q.start for q in queries], np.float64),
+                                 goals=np.array([q.goal for q in queries], np.float64))
 
     def __len__(self) -> int:
         return len(self.env.queries) * self.trials

@@ -4,6 +4,8 @@ and the job configs it looks at are the ones Hydra composes, in Hydra's order.""
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
 import textwrap
 from pathlib import Path
 
@@ -120,3 +122,33 @@ def test_a_complete_multirun_launches_nothing_and_a_changed_one_launches(tmp_pat
     assert more.stdout.count("0 trials run, 1 already recorded") == 4
     assert more.stdout.count("1 trials run, 0 already recorded") == 2  # the two new jobs
     assert (sweep / "5_dijkstra_small_map" / "trials.parquet").exists()
+
+
+def test_a_map_file_edited_in_place_is_another_env_not_a_complete_job(tmp_path):
+    """The config names the map file, not its cells: after one cell of the file changes, the
+    multirun is not complete, and the job refuses the folder whose trials ran on the old map
+    (its identity's env_digest) instead of counting them as its own."""
+    source = (DATA / "movingai/random-32-32-20.map").read_text()
+    scen = (DATA / "movingai/random-32-32-20-random-1.scen").read_text().splitlines()[:4]
+    (tmp_path / "my.map").write_text(source)
+    (tmp_path / "my.map.scen").write_text("\n".join(scen).replace("random-32-32-20.map",
+                                                                  "my.map") + "\n")
+    sweep = tmp_path / "sweep"
+    args = ["-m", "planner=astar", "env=movingai", f"env.map={tmp_path / 'my.map'}",
+            f"env.scen={tmp_path / 'my.map.scen'}", "env.select.mode=all", "runner.trials=1",
+            "runner.progress=false", f"hydra.sweep.dir={sweep}"]
+    run_module("pathbench", *args, cwd=tmp_path)
+    assert "nothing was launched" in run_module("pathbench", *args, cwd=tmp_path).stdout
+
+    used = {tuple(line.split("\t")[4:8]) for line in scen[1:]}
+    lines = source.splitlines()
+    row = lines.index("map") + 1 + 16  # block a free cell of row 16 that no scenario uses
+    x = next(x for x, c in enumerate(lines[row]) if c == "."
+             and not any((str(x), "16") in ((u[0], u[1]), (u[2], u[3])) for u in used))
+    lines[row] = lines[row][:x] + "@" + lines[row][x + 1:]
+    (tmp_path / "my.map").write_text("\n".join(lines) + "\n")
+    again = subprocess.run([sys.executable, "-m", "pathbench", *args], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=900)
+    assert "nothing was launched" not in again.stdout
+    assert "its trials ran on other maps or queries than astar on movingai/my" in again.stderr
+    assert "0 trials run" not in again.stdout
