@@ -1,13 +1,16 @@
 """The fast paths of the grid searches give the results of the plain ones they replaced:
-the hole-sift heap (float and integer keys) pops like the swapping heap, the reused
-workspace searches like fresh arrays, the JPS+ jump table holds the cell-by-cell walks it
-replaces, jps's path left in the workspace is the tidy polyline of its cells, and the
-compiled polyline helpers equal the numpy expressions bit for bit."""
+the hole-sift heap (float and integer keys) pops like the swapping heap, A*'s open list
+pops in its total order like a brute-force minimum, the A* kernel expands like a plain
+Python A* in that order, the reused workspace searches like fresh arrays, the JPS+ jump
+table holds the cell-by-cell walks it replaces, jps's path left in the workspace is the
+tidy polyline of its cells, and the compiled polyline helpers equal the numpy expressions
+bit for bit."""
 
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -17,14 +20,10 @@ from pathbench.geometry import tidy_path
 from pathbench.kernels.astar import astar_search, astar_workspace_search
 from pathbench.kernels.borrowed import borrowed
 from pathbench.kernels.heap import (
-    bits_key,
     entry_heap,
     entry_pop,
     entry_push,
-    flat_pop,
-    flat_push,
     heap_new,
-    heap_new_bits,
     heap_pop,
     heap_push,
     int_key,
@@ -38,9 +37,17 @@ from pathbench.kernels.jps import (
     jump_table,
 )
 from pathbench.kernels.octile import DX, DY, move_allowed, move_masks, padded
+from pathbench.kernels.open_list import (
+    open_clear,
+    open_list,
+    open_lower,
+    open_pop,
+    open_push,
+    open_words,
+)
 from pathbench.kernels.polyline import polyline_length, tidy_polyline
 from pathbench.planners.grid_search import SearchWorkspace
-from tests.brute_force import is_free, legal_move
+from tests.brute_force import is_free, legal_move, moves
 from tests.grid_strategies import tricky_grids
 
 
@@ -75,35 +82,24 @@ def swap_heap_order(ops: list[tuple[float, float, int] | None]) -> list[int]:
     return out
 
 
-def run_heap(ops: list[tuple[float, float, int] | None], bits: bool) -> list[int]:
-    k1, k2, items = heap_new_bits(len(ops) + 1) if bits else heap_new(len(ops) + 1)
-    size, out = 0, []
-    for op in ops:
-        if op is not None:
-            a, b, item = op
-            if bits:  # (f, -g) as integers: f's bits, and g's bits inverted
-                a, b = np.uint64(bits_key(a)), ~np.uint64(bits_key(-b))
-            size = heap_push(k1, k2, items, size, a, b, item)
-        elif size:
-            item, _, size = heap_pop(k1, k2, items, size)
-            out.append(int(item))
-    return out
-
-
-def run_entry_heap(ops: list[tuple[float, float, int] | None], flat: bool) -> list[int]:
-    """``run_heap`` on the interleaved storage with ``int_key`` keys, through the row
-    functions or on the flat view."""
+def run_heap(ops: list[tuple[float, float, int] | None], ints: bool) -> list[int]:
+    """Pop order of ``heap_push``/``heap_pop`` with float keys, or with the (f, -g) keys as
+    ``int_key`` integers on the interleaved storage (``entry_push``/``entry_pop``, JPS's)."""
+    k1, k2, items = heap_new(len(ops) + 1)
     h = entry_heap(len(ops) + 1)
-    push, pop = (flat_push, flat_pop) if flat else (entry_push, entry_pop)
-    if flat:
-        h = h.reshape(-1)
     size, out = 0, []
     for op in ops:
         if op is not None:
             a, b, item = op
-            size = push(h, size, int_key(a), ~int_key(-b), item)
+            if ints:  # f's bits, and g's bits inverted
+                size = entry_push(h, size, int_key(a), ~int_key(-b), item)
+            else:
+                size = heap_push(k1, k2, items, size, a, b, item)
         elif size:
-            item, size = pop(h, size)
+            if ints:
+                item, size = entry_pop(h, size)
+            else:
+                item, _, size = heap_pop(k1, k2, items, size)
             out.append(int(item))
     return out
 
@@ -116,18 +112,109 @@ small_keys = st.sampled_from([0.0, 1.0, 1.5, 2.0, 2.5, 3.0])  # many exact ties
 def test_heap_pops_in_the_swapping_heaps_order(raw) -> None:
     ops = [None if op is None else (op[0], -op[1], i) for i, op in enumerate(raw)]
     expected = swap_heap_order(ops)
-    assert run_heap(ops, bits=False) == expected
-    assert run_heap(ops, bits=True) == expected
-    assert run_entry_heap(ops, flat=False) == expected
-    assert run_entry_heap(ops, flat=True) == expected
+    assert run_heap(ops, ints=False) == expected
+    assert run_heap(ops, ints=True) == expected
 
 
 @given(st.floats(0.0, 1e300), st.floats(0.0, 1e300))
-def test_bits_key_orders_like_nonnegative_floats(a: float, b: float) -> None:
-    assert (np.uint64(bits_key(a)) < np.uint64(bits_key(b))) == (a < b)
-    assert (bits_key(a) == bits_key(b)) == (a == b)
-    assert (int_key(a) < int_key(b)) == (a < b)  # signed, as the interleaved heap compares
+def test_int_key_orders_like_nonnegative_floats(a: float, b: float) -> None:
+    assert (int_key(a) < int_key(b)) == (a < b)  # signed, as the heaps compare
+    assert (int_key(a) == int_key(b)) == (a == b)
     assert (~int_key(a) < ~int_key(b)) == (a > b)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.one_of(st.none(), st.tuples(st.integers(0, 40), small_keys, small_keys)),
+                max_size=200), st.booleans())
+def test_open_list_pops_in_its_total_order(raw, aligned: bool) -> None:
+    """Pushes, lowerings and pops, many with equal f and g: every pop is the listed cell
+    least in (f ascending, g descending, cell ascending), found by brute force. An op
+    (cell, f, g) pushes a cell that is not listed, or lowers a listed one to keys that come
+    before its own (else it is skipped), as A* does."""
+    cells = 41
+    h = open_list(cells) if aligned else np.empty(open_words(cells), np.int64)
+    h[:] = np.iinfo(np.int64).min  # garbage from an earlier search: below every key
+    pos = np.full(cells, -1, np.int32)
+    size = open_clear(h)
+    listed: dict[int, tuple[float, float, int]] = {}
+    for op in raw:
+        if op is None:
+            if not listed:
+                continue
+            want = min(listed.values())
+            cell, size = open_pop(h, pos, size)
+            assert cell == want[2]
+            del listed[cell]
+        else:
+            cell, f, g = op
+            key = (f, -g, cell)
+            if cell in listed and not key < listed[cell]:
+                continue
+            if cell in listed:
+                open_lower(h, pos, int_key(f), ~int_key(g), cell)
+            else:
+                size = open_push(h, pos, size, int_key(f), ~int_key(g), cell)
+            listed[cell] = key
+        assert size == len(listed)
+    while listed:  # and it empties in order
+        want = min(listed.values())
+        cell, size = open_pop(h, pos, size)
+        assert cell == want[2]
+        del listed[cell]
+
+
+def python_astar(occ: np.ndarray, start: tuple[int, int], goal: tuple[int, int],
+                 weight: float) -> tuple[list[tuple[int, int]], int]:
+    """Textbook A* in plain Python: the open cell least in (f, -g, y, x) by brute force
+    (row-major (y, x) orders like a cell index), a cell reached again more cheaply
+    while open takes the new g. (Path cells (x, y), expansions.)"""
+    sq2 = 2.0 ** 0.5
+
+    def f(cell: tuple[int, int], g: float) -> float:  # g + weight * octile, as the kernel
+        dx, dy = abs(goal[0] - cell[0]), abs(goal[1] - cell[1])
+        return g + weight * ((max(dx, dy) - min(dx, dy)) + sq2 * min(dx, dy))
+
+    g, parent = {start: 0.0}, {start: start}
+    listed = {start: (f(start, 0.0), -0.0, start[1], start[0])}
+    closed, expansions = set(), 0
+    while listed:
+        cell = min(listed, key=listed.__getitem__)
+        del listed[cell]
+        closed.add(cell)
+        expansions += 1
+        if cell == goal:
+            path = [cell]
+            while path[-1] != start:
+                path.append(parent[path[-1]])
+            return path[::-1], expansions
+        for v, cost in moves(occ, cell):
+            cand = g[cell] + cost
+            if v in closed or (v in listed and not cand < g[v]):
+                continue
+            g[v], parent[v] = cand, cell
+            listed[v] = (f(v, cand), -cand, v[1], v[0])
+    return [], expansions
+
+
+@settings(max_examples=150, deadline=None)
+@given(tricky_grids(max_side=12), st.data())
+def test_astar_expands_like_python_astar_in_the_same_order(occ: np.ndarray, data) -> None:
+    """The A* kernel (padded grid and move masks alike) returns the plain A*'s cells and
+    expansions: the queue and its ties leave nothing to chance."""
+    free = np.argwhere(~occ)
+    if len(free) == 0:
+        return
+    ws = SearchWorkspace(pb.Grid(occ))
+    for _ in range(4):
+        (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
+        weight = data.draw(st.sampled_from([0.0, 1.0, 2.5]))
+        path, expansions = python_astar(occ, (int(sx), int(sy)), (int(gx), int(gy)), weight)
+        want = np.array(path, np.int64).reshape(-1, 2)
+        got = astar_search(occ, sx, sy, gx, gy, weight)
+        assert np.array_equal(got[0], want) and got[1] == expansions
+        got = astar_workspace_search(ws.moves, sx, sy, gx, gy, weight, ws.g, ws.parent,
+                                     ws.mark, ws.open, ws.pos, ws.stamp())
+        assert np.array_equal(got[0], want) and got[1] == expansions
 
 
 grids = arrays(np.bool_, st.tuples(st.integers(1, 12), st.integers(1, 12)),
@@ -149,7 +236,7 @@ def test_reused_workspace_searches_like_fresh_arrays(data) -> None:
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         weight = data.draw(st.sampled_from([0.0, 1.0, 2.5]))
         got = astar_workspace_search(ws.moves, sx, sy, gx, gy, weight, ws.g, ws.parent,
-                                     ws.mark, ws.heap, ws.stamp())
+                                     ws.mark, ws.open, ws.pos, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, weight)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
         got = jps_workspace_search(ws.jumps, ws.heap, sx, sy, gx, gy)
@@ -175,8 +262,9 @@ def test_move_masks_hold_move_allowed(occ: np.ndarray) -> None:
 @settings(max_examples=40, deadline=None)
 @given(st.data())
 def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
-    """A heap too small for the search (it continues in its own larger copy) and stamps
-    running past int32 (mark is cleared and they start again) change no result."""
+    """A JPS heap too small for the search (it continues in its own larger copy) and stamps
+    running past int32 (mark is cleared and they start again) change no result; A*'s open
+    list holds every cell, and one with less room is refused."""
     occ = data.draw(grids)
     free = np.argwhere(~occ)
     if len(free) == 0:
@@ -188,13 +276,16 @@ def test_workspace_edge_cases_search_like_fresh_arrays(data) -> None:
     for _ in range(6):
         (sy, sx), (gy, gx) = (free[data.draw(st.integers(0, len(free) - 1))] for _ in range(2))
         got = astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
-                                     ws.heap, ws.stamp())
+                                     ws.open, ws.pos, ws.stamp())
         want = astar_search(occ, sx, sy, gx, gy, 1.0)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
         got = jps_workspace_search(ws.jumps, ws.heap, sx, sy, gx, gy)
         want = jps_search(occ, sx, sy, gx, gy)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
     assert 0 < ws._stamp < 20 and 0 < ws.jumps[0, 0, MARK] < 20  # the stamps did wrap
+    with pytest.raises(ValueError, match="open list"):
+        astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
+                               ws.open[:-1], ws.pos, ws.stamp())
 
 
 @nb.njit

@@ -1,13 +1,12 @@
 """Array binary min-heap for numba searches, ordered by (primary, secondary) keys.
 
 Searches push duplicates and skip closed nodes on pop (lazy deletion); ``heap_grow``
-doubles the arrays when they fill. Keys are float64 (``heap_new``) or uint64
-(``heap_new_bits``): the functions compile for either, and integer keys compare faster.
-``entry_heap`` and its functions are the same heap with each entry's keys and item in
-one row (the storage the grid searches' workspaces keep); ``flat_push``/``flat_pop`` work
-on the flat view of that storage.
-``bits_key`` turns a non-negative float into a uint64 with the same order, so a search
+doubles the arrays when they fill. Keys are float64 (``heap_new``) or integers: the
+functions compile for either, and integer keys compare faster. ``entry_heap`` and its
+functions are the same heap with each entry's keys and item in one row (JPS's open list).
+``int_key`` turns a non-negative float into an int64 with the same order, so a search
 whose keys are non-negative can use integer keys and pop in exactly the same order.
+(A*'s open list is ``kernels.open_list``.)
 
 Sifting moves entries into a hole and writes the moving entry once (the same
 comparisons, and so the same array, as swapping level by level); indices are unsigned,
@@ -33,29 +32,12 @@ def heap_new(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.empty(capacity), np.empty(capacity), np.empty(capacity, np.int64)
 
 
-@nb.njit(cache=True)
-def heap_new_bits(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Empty heap storage with uint64 keys (see ``bits_key``): primary, secondary, items."""
-    key = np.uint64
-    return np.empty(capacity, key), np.empty(capacity, key), np.empty(capacity, np.int64)
-
-
 @intrinsic
 def _float_bits(typingctx, x):
     """The IEEE-754 bit pattern of a float64, as a uint64 (an LLVM bitcast)."""
     def codegen(context, builder, signature, args):
         return builder.bitcast(args[0], ir.IntType(64))
     return types.uint64(types.float64), codegen
-
-
-@nb.njit(cache=True, inline="always")
-def bits_key(x: float) -> np.uint64:
-    """A uint64 ordered like ``x`` for every float ``x >= 0`` (+0.0, not -0.0, and not NaN).
-
-    The bit pattern of a non-negative float grows with its value; ``~bits_key(x)``
-    orders the other way (larger ``x`` first).
-    """
-    return _float_bits(x)
 
 
 @nb.njit(cache=True)
@@ -81,7 +63,7 @@ def _before(a1, a2, b1, b2) -> bool:
 @nb.njit(cache=True, inline="always")
 def heap_push(k1: np.ndarray, k2: np.ndarray, items: np.ndarray, size: int,
               key1: float, key2: float, item: int) -> int:
-    """Insert an item (capacity must allow it); returns the new size. Keys may be uint64."""
+    """Insert an item (capacity must allow it); returns the new size. Keys may be integers."""
     i = np.uint64(size)
     while i > _0:
         parent = (i - _1) >> _1
@@ -122,15 +104,16 @@ def heap_pop(k1: np.ndarray, k2: np.ndarray, items: np.ndarray,
 
 
 # The same heap with each entry's (primary, secondary, item) side by side in one int64
-# array of shape (capacity, 3): a sift step reads one cache line, not three. What the grid
-# searches' workspaces keep. Keys are ``int_key(x)`` (ascending) or ``~int_key(x)``
+# array of shape (capacity, 3): a sift step reads one cache line, not three. JPS's open
+# list. Keys are ``int_key(x)`` (ascending) or ``~int_key(x)``
 # (descending), which compare as signed integers like the floats x >= 0 do.
 
 
 @nb.njit(cache=True, inline="always")
 def int_key(x: float) -> np.int64:
-    """``bits_key(x)`` as an int64: for x >= 0 its sign bit is 0, so signed comparisons of
-    ``int_key`` order like x, and of ``~int_key`` (all negative) in reverse."""
+    """The bit pattern of a float ``x >= 0`` (+0.0, not -0.0, and not NaN) as an int64: it
+    grows with x and its sign bit is 0, so signed comparisons of ``int_key`` order like x,
+    and of ``~int_key`` (all negative) in reverse."""
     return np.int64(_float_bits(x))
 
 
@@ -183,53 +166,4 @@ def entry_pop(h: np.ndarray, size: int) -> tuple[int, int]:
         else:
             break
     h[i, 0], h[i, 1], h[i, 2] = a1, a2, moving
-    return item, size
-
-
-# The same heap on the flat view of that storage, ``h.reshape(-1)`` of an ``entry_heap``:
-# entry i at offsets 3i, 3i + 1, 3i + 2. Sifting tracks the offset itself (3 is a constant
-# multiplier, the row stride of the 2-d array is not), so each level's address costs one
-# add, not a multiply; the A* kernel's open list.
-_3 = np.uint64(3)
-_4 = np.uint64(4)
-
-
-@nb.njit(cache=True, inline="always")
-def flat_push(h: np.ndarray, size: int, key1: int, key2: int, item: int) -> int:
-    """``entry_push`` on the flat view (``entry_heap(n).reshape(-1)``): same comparisons,
-    same array."""
-    i = np.uint64(size)
-    j = _3 * i
-    while i > _0:
-        i = (i - _1) >> _1
-        p = _3 * i
-        if _before(key1, key2, h[p], h[p + _1]):
-            h[j], h[j + _1], h[j + _2] = h[p], h[p + _1], h[p + _2]
-            j = p
-        else:
-            break
-    h[j], h[j + _1], h[j + _2] = key1, key2, item
-    return size + 1
-
-
-@nb.njit(cache=True, inline="always")
-def flat_pop(h: np.ndarray, size: int) -> tuple[int, int]:
-    """``entry_pop`` on the flat view: removes the smallest entry; (item, new size)."""
-    item = h[2]
-    size -= 1
-    m = _3 * np.uint64(size)  # the last entry, to sift down from the root
-    a1, a2, moving = h[m], h[m + _1], h[m + _2]
-    j = _0
-    c = _3  # the left child of the hole j
-    while c < m:
-        if c + _3 < m and _before(h[c + _3], h[c + _4], h[c], h[c + _1]):
-            c += _3
-        b1, b2 = h[c], h[c + _1]
-        if _before(b1, b2, a1, a2):
-            h[j], h[j + _1], h[j + _2] = b1, b2, h[c + _2]
-            j = c
-            c = _2 * c + _3
-        else:
-            break
-    h[j], h[j + _1], h[j + _2] = a1, a2, moving
     return item, size

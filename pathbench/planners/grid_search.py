@@ -15,9 +15,9 @@ import numpy as np
 
 from pathbench.grid import Grid
 from pathbench.kernels.astar import astar_workspace_path
-from pathbench.kernels.heap import entry_heap
 from pathbench.kernels.jps import jump_table, path_rows
 from pathbench.kernels.octile import move_masks, padded
+from pathbench.kernels.open_list import open_list
 from pathbench.kernels.polyline import tidy_polyline
 from pathbench.planners.base import Planner, PlanResult
 from pathbench.planners.registry import register
@@ -61,12 +61,14 @@ class SearchWorkspace(StampedMarks):
     ``padded`` is the grid's occupancy in a blocked border (``octile.padded``), ``moves``
     the legal moves of its cells (``octile.move_masks``); ``g`` (float64), ``parent`` and
     ``mark`` (int32) have one entry per padded cell and are never cleared (``StampedMarks``).
-    ``heap`` is the open
-    list's storage (``heap.entry_heap``), room for one entry per padded cell; only the part
-    a search uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table (whose
-    records also hold JPS's own search state and result, ``jump_path``), made on first
-    use, and shares the heap. Holds a reference to its grid, so a workspace is never
-    matched to another grid that reuses the id of a dead one.
+    ``open`` is A*'s open list (``open_list.open_list``, one entry per padded cell) and
+    ``pos`` (int32, per padded cell) where a listed cell sits in it; only the part a search
+    uses is ever touched. JPS reads ``jumps``, the grid's JPS+ jump table (whose records
+    also hold JPS's own search state and result, ``jump_path``), made on first use, and
+    ``heap``, its open list (``heap.entry_heap`` rows, room for one entry per padded cell),
+    a view of the same memory as ``open``: a thread runs one search at a time. Holds a
+    reference to its grid, so a workspace is never matched to another grid that reuses
+    the id of a dead one.
     """
 
     def __init__(self, grid: Grid) -> None:
@@ -77,7 +79,9 @@ class SearchWorkspace(StampedMarks):
         super().__init__(n)
         self.g = np.empty(n)
         self.parent = np.empty(n, np.int32)
-        self.heap = entry_heap(n + 8)
+        self.pos = np.empty(n, np.int32)
+        self.open = open_list(n)
+        self.heap = self.open[:3 * (n + 8)].reshape(n + 8, 3)
 
     @cached_property
     def jumps(self) -> np.ndarray:
@@ -122,7 +126,8 @@ class _WeightedAStar(Planner):
         ws = workspace(grid)
         (x0, y0), (x1, y1) = start.tolist(), goal.tolist()
         path, expansions = astar_workspace_path(ws.moves, x0, y0, x1, y1, self.weight, ws.g,
-                                                ws.parent, ws.mark, ws.heap, ws.stamp())
+                                                ws.parent, ws.mark, ws.open, ws.pos,
+                                                ws.stamp())
         if len(path) == 0:
             return PlanResult.failure(expansions=int(expansions))
         return PlanResult(True, path, expansions=int(expansions))
