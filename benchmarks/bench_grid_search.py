@@ -209,7 +209,7 @@ class PyAStar2d(Contender):
 def astar_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
                  gy: int) -> tuple[np.ndarray, int]:
     return astar_workspace_search(ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark,
-                                  ws.heap, ws.stamp())
+                                  ws.open, ws.pos, ws.stamp())
 
 
 def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
@@ -220,7 +220,7 @@ def jps_kernel(grid: pb.Grid, ws: SearchWorkspace, sx: int, sy: int, gx: int,
 def astar_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,
                y1: float) -> tuple[np.ndarray, int]:
     return astar_workspace_path(ws.moves, x0, y0, x1, y1, 1.0, ws.g, ws.parent, ws.mark,
-                                ws.heap, ws.stamp())
+                                ws.open, ws.pos, ws.stamp())
 
 
 def jps_call(grid: pb.Grid, ws: SearchWorkspace, x0: float, y0: float, x1: float,

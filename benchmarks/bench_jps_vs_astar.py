@@ -21,9 +21,14 @@ table shows medians over the queries.
     plan()          pb.make("astar" / "jps").plan(grid, start, goal): query checks, search,
                     path building, validation and length
     before          (with --before REV, REV b185153 or later: the workspace-heap arguments)
-                    the two search kernels as of REV, loaded from git, in arrays of their
-                    own and, for JPS, REV's own jump table; they must give the same cells
-                    and expansions
+                    the two search kernels as of REV, loaded from git with REV's whole
+                    kernels package, called as REV's signatures ask (A*: a binary heap,
+                    or an open list and pos; JPS: padded grid, table and state arrays, or
+                    table and heap), in arrays of their own and, for JPS, REV's own jump
+                    table. JPS must give the same cells and expansions; A* the same path
+                    length (before 2026-12-16's fourth pass ties popped in the binary
+                    heap's order, so cells and expansions may differ: the table gives the
+                    per-query ratio of the expansions, and the rate uses each kernel's own)
     table           jps.jump_table, built once per grid (median of 4 builds, the first
                     on first use in the workspace), and its size per padded cell
 
@@ -44,7 +49,10 @@ from __future__ import annotations
 import argparse
 import datetime
 import gc
+import hashlib
+import importlib
 import importlib.util
+import inspect
 import os
 import random
 import statistics
@@ -60,8 +68,8 @@ import numpy as np
 
 import pathbench as pb
 from pathbench.kernels.astar import astar_workspace_path, astar_workspace_search
-from pathbench.kernels.heap import entry_heap
 from pathbench.kernels.jps import jps_workspace_path, jps_workspace_search, jump_table
+from pathbench.kernels.open_list import open_list
 from pathbench.planners.grid_search import SearchWorkspace
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -76,16 +84,33 @@ Query = tuple[int, int, int, int]
 
 
 def load_before(rev: str, name: str) -> ModuleType:
-    """pathbench/kernels/NAME.py as of git revision ``rev``, imported as a separate module."""
-    src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:pathbench/kernels/{name}.py"],
-                         check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp()) / f"{name}_before.py"
-    path.write_text(src)
-    spec = importlib.util.spec_from_file_location(f"{name}_before", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    """pathbench/kernels/NAME.py as of git revision ``rev``, imported with the kernels it
+    imports as of ``rev`` too: that revision's ``pathbench/kernels`` as a package of its own
+    (the kernels import only each other), so it runs on the helpers it was written for."""
+    package = "kernels_" + hashlib.sha1(rev.encode()).hexdigest()[:12]
+    if package not in sys.modules:
+        git = ["git", "-C", str(ROOT)]
+        listing = subprocess.run([*git, "ls-tree", "--name-only", rev, "pathbench/kernels/"],
+                                 check=True, capture_output=True, text=True).stdout.split()
+        folder = Path(tempfile.mkdtemp()) / package
+        folder.mkdir()
+        for path in listing:
+            if path.endswith(".py"):
+                src = subprocess.run([*git, "show", f"{rev}:{path}"], check=True,
+                                     capture_output=True, text=True).stdout
+                (folder / Path(path).name).write_text(
+                    src.replace("pathbench.kernels.", f"{package}."))
+        spec = importlib.util.spec_from_file_location(
+            package, folder / "__init__.py", submodule_search_locations=[str(folder)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[package] = module
+        spec.loader.exec_module(module)
+    return importlib.import_module(f"{package}.{name}")
+
+
+def params(kernel: Callable) -> list[str]:
+    """The parameter names of a numba kernel (of its Python function)."""
+    return list(inspect.signature(kernel.py_func).parameters)
 
 
 def pick(scenarios: list[pb.Scenario], n: int) -> list[pb.Scenario]:
@@ -117,12 +142,13 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
     astar, jps = pb.make("astar"), pb.make("jps")
     out = {
         "A* kernel": lambda sx, sy, gx, gy: astar_workspace_search(
-            ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.heap, ws.stamp()),
+            ws.moves, sx, sy, gx, gy, 1.0, ws.g, ws.parent, ws.mark, ws.open, ws.pos,
+            ws.stamp()),
         "JPS kernel": lambda sx, sy, gx, gy: jps_workspace_search(
             ws.jumps, ws.heap, sx, sy, gx, gy),
         "A* call": lambda sx, sy, gx, gy: astar_workspace_path(
             ws.moves, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5, 1.0, ws.g, ws.parent, ws.mark,
-            ws.heap, ws.stamp()),
+            ws.open, ws.pos, ws.stamp()),
         "JPS call": lambda sx, sy, gx, gy: jps_workspace_path(
             ws.jumps, ws.heap, sx + 0.5, sy + 0.5, gx + 0.5, gy + 0.5),
         "astar plan()": lambda sx, sy, gx, gy: astar.plan(grid, (sx + 0.5, sy + 0.5),
@@ -131,7 +157,7 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
                                                       (gx + 0.5, gy + 0.5)),
     }
     if old is not None:
-        old_astar, old_jps = old
+        old_astar, old_jps, old_heap = old
         n = ws.padded.size
         stamp = [-1]
 
@@ -139,13 +165,21 @@ def contenders(grid: pb.Grid, ws: SearchWorkspace, old: tuple | None) -> dict[st
             stamp[0] += 2
             return stamp[0]
 
-        table = old_jps.jump_table(ws.padded)
-        g, parent, mark, heap = (np.empty(n), np.empty(n, np.int32), np.zeros(n, np.int32),
-                                 entry_heap(n + 8))
+        g, parent, mark = np.empty(n), np.empty(n, np.int32), np.zeros(n, np.int32)
+        if "pos" in params(old_astar.astar_workspace_search):  # an indexed open list
+            lists = (open_list(n), np.empty(n, np.int32))
+        else:  # a binary heap of (f, -g, cell) rows
+            lists = (old_heap.entry_heap(n + 8),)
         out["A* kernel before"] = lambda sx, sy, gx, gy: old_astar.astar_workspace_search(
-            ws.moves, sx, sy, gx, gy, 1.0, g, parent, mark, heap, next_stamp())
-        out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
-            ws.padded, table, sx, sy, gx, gy, g, parent, mark, heap, next_stamp())
+            ws.moves, sx, sy, gx, gy, 1.0, g, parent, mark, *lists, next_stamp())
+        jps_heap = old_heap.entry_heap(n + 8)
+        table = old_jps.jump_table(ws.padded)
+        if params(old_jps.jps_workspace_search)[0] == "table":  # 0df5aca on: state in table
+            out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+                table, jps_heap, sx, sy, gx, gy)
+        else:  # b185153: padded grid, jump table and state arrays
+            out["JPS kernel before"] = lambda sx, sy, gx, gy: old_jps.jps_workspace_search(
+                ws.padded, table, sx, sy, gx, gy, g, parent, mark, jps_heap, next_stamp())
     return out
 
 
@@ -159,7 +193,7 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
     calls = contenders(grid, ws, old)
     order = random.Random(0)
     times: dict[str, list[float]] = {k: [] for k in calls}
-    expansions = []
+    expansions, expansions_before = [], []
     for q in queries:
         results = {k: c(*q) for k, c in calls.items()}  # untimed: compile, warm caches
         a, j = results["A* kernel"], results["JPS kernel"]
@@ -169,10 +203,12 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         k, jps_expansions = results["JPS call"]
         assert np.array_equal(ws.jump_path[:k], results["jps plan()"].path), q
         assert jps_expansions == j[1] == results["jps plan()"].expansions, q
-        for name in ("A*", "JPS"):
-            if f"{name} kernel before" in results:
-                new, was = results[f"{name} kernel"], results[f"{name} kernel before"]
-                assert np.array_equal(new[0], was[0]) and new[1] == was[1], (name, q)
+        if "JPS kernel before" in results:
+            was = results["JPS kernel before"]
+            assert np.array_equal(j[0], was[0]) and j[1] == was[1], q
+            was = results["A* kernel before"]  # ties may expand and pick otherwise
+            assert abs(length(a[0]) - length(was[0])) < 1e-9, q
+            expansions_before.append(int(was[1]))
         expansions.append(int(a[1]))
         rounds: dict[str, list[float]] = {k: [] for k in calls}
         gc.collect()
@@ -193,7 +229,8 @@ def measure(grid: pb.Grid, queries: list[Query], repeats: int, old: tuple | None
         t0 = clock()
         jump_table(ws.padded)
         table_s.append(clock() - t0)
-    return {"times": times, "expansions": expansions, "table": statistics.median(table_s) / 1e9,
+    return {"times": times, "expansions": expansions, "expansions_before": expansions_before,
+            "table": statistics.median(table_s) / 1e9,
             "table_bytes": table.nbytes / ws.padded.size}
 
 
@@ -206,8 +243,11 @@ def row(name: str, grid: pb.Grid, m: dict, old: bool) -> str:
     cells = [f"{name} ({grid.width}x{grid.height})", f"{len(e)}", f"{statistics.median(e):.0f}",
              f"{1e3 * med['A* kernel']:.4f}", f"{rate:.1f} / {total:.1f}"]
     if old:
-        b = t["A* kernel before"]
-        cells.append(f"{statistics.median(e / b) / 1e6:.1f} / {e.sum() / b.sum() / 1e6:.1f}")
+        b, eb = t["A* kernel before"], np.array(m["expansions_before"], float)
+        cells.append(f"{statistics.median(eb / b) / 1e6:.1f} / {eb.sum() / b.sum() / 1e6:.1f}")
+        cells.append(f"{1e3 * med['A* kernel before']:.4f}")
+        cells.append(f"{statistics.median(t['A* kernel'] / b):.3f}")
+        cells.append(f"{statistics.median(e / eb):.4f} ({np.min(e / eb):.3f}-{np.max(e / eb):.3f})")
         cells.append(f"{1e3 * med['JPS kernel before']:.4f}")
     for a, j in (("A* kernel", "JPS kernel"), ("A* call", "JPS call"),
                  ("astar plan()", "jps plan()")):
@@ -230,14 +270,17 @@ def main() -> None:
     ap.add_argument("--batch", type=int, default=1, help="calls per timed sample")
     args = ap.parse_args()
     clock = time.perf_counter_ns if args.clock == "wall" else time.thread_time_ns
-    old = (load_before(args.before, "astar"), load_before(args.before, "jps")) \
+    old = tuple(load_before(args.before, k) for k in ("astar", "jps", "heap")) \
         if args.before else None
     print(f"Date {datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC; load average "
           f"{os.getloadavg()[0]:.1f}; {args.scenarios} queries per map, {args.repeats} rounds "
           f"of {args.batch} call(s), {args.clock} clock")
     head = ["map", "queries", "A* expansions", "A* kernel ms", "A* M exp/s (median / total)"]
     if old:
-        head += [f"A* M exp/s {args.before}", f"JPS kernel ms {args.before}"]
+        head += [f"A* M exp/s {args.before}", f"A* kernel ms {args.before}",
+                 f"A* kernel time / {args.before}'s (median)",
+                 f"A* expansions / {args.before}'s (median, range)",
+                 f"JPS kernel ms {args.before}"]
     head += ["JPS kernel ms", "JPS kernel speed-up over A*", "A* call ms", "JPS call ms",
              "JPS call speed-up", "astar plan() ms", "jps plan() ms", "jps plan() speed-up",
              "jump table ms (once per grid)", "jump table bytes per cell"]

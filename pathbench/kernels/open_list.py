@@ -1,9 +1,10 @@
 """The A* open list: an indexed 4-ary min-heap in a strict total order (numba).
 
 An entry is a cell with its keys (f, g). Entries pop in the order (f ascending, g
-descending, cell index ascending): ties on f go to the larger g, as in A* since Hart,
-Nilsson & Raphael (1968), and what is left of a tie to the cell first in row-major order (a
-padded cell index orders like the map cell's (y, x)). Each cell is in the list at most once:
+descending, cell index ascending): ties on f go to the larger g (the node nearer the goal
+by its heuristic; Hart, Nilsson & Raphael (1968) leave ties to the implementation), and
+what is left of a tie to the cell first in row-major order (a padded cell index orders
+like the map cell's (y, x)). Each cell is in the list at most once:
 a cheaper path to a listed cell lowers its keys in place (``open_lower``), so no stale
 entries are pushed and every pop is an expansion. Since no two entries are equal in this
 order, every correct priority queue pops the same sequence; this one is the fastest found
