@@ -29,7 +29,8 @@ COMPUTED = "computed"
 # The modules whose code decides the optima: an edit to any of them gives new cache keys.
 _CODE = ("pathbench.reference", "pathbench.geometry", "pathbench.grid",
          "pathbench.kernels.astar", "pathbench.kernels.heap", "pathbench.kernels.octile",
-         "pathbench.planners.grid_search", "pathbench.kernels.visibility",
+         "pathbench.kernels.open_list", "pathbench.planners.grid_search",
+         "pathbench.kernels.visibility",
          "pathbench.kernels.line_of_sight", "pathbench.kernels.theta_star")
 
 
