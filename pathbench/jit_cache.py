@@ -14,9 +14,10 @@ import pkgutil
 from typing import Any
 
 # Wall seconds per kernel compiled, cold cache minus warm cache, on the project's 2-core
-# machine shared with other work (benchmarks/bench_compile.py: pathbench planner=all env=env1
-# runner.trials=1, 44 kernels compiled, cold 289 s, warm 125 s; docs/benchmarks.md).
-SECONDS_PER_KERNEL = 3.7
+# machine at load ~1 (benchmarks/bench_compile.py: pathbench planner=all env=env1
+# runner.trials=1, 52 kernels compiled, cold 48.6-49.2 s, warm 18.7-19.3 s; docs/benchmarks.md).
+# A loaded machine takes several times longer (3.7 s per kernel at load ~8).
+SECONDS_PER_KERNEL = 0.6
 
 
 def kernels() -> list[Any]:
