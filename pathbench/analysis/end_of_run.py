@@ -23,12 +23,12 @@ def print_summary(directory: str | Path, sweep: Sweep | None = None) -> Path | N
               f"{(folder / 'summary.md').read_text()}")
         return folder / "summary.md"
     from pathbench.analysis.render import to_csv, to_markdown
-    from pathbench.analysis.summary import short, summary
+    from pathbench.analysis.summary import COLUMNS, short, summary
     from pathbench.analysis.sweep import load
 
     if sweep is None:
         try:
-            sweep = load(folder, with_maps=False, with_lists=False)
+            sweep = load(folder, with_maps=False, with_lists=False, columns=COLUMNS)
         except FileNotFoundError:
             print(f"no trials were recorded under {folder}")
             return None

@@ -19,6 +19,8 @@ import pandas as pd
 from pathbench.analysis.metrics import measured
 
 SORT_KEY = ["env", "planner", "scenario_id", "trial", "env_seed", "seed"]
+# the trial columns ``prepare`` reads (with ``job``, which load_sweep adds)
+COLUMNS = (*SORT_KEY, "planner_params", "env_kind", "success", "status")
 
 
 def _flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -46,17 +48,42 @@ def _label_column(trials: pd.DataFrame, name_col: str, config_col: str,
                   unknown: str | None = None) -> pd.Series:
     """Per row, the name, or the variant label when the name ran with several configs.
 
-    Rows whose config is ``unknown`` keep the plain name.
+    Rows whose config is ``unknown`` keep the plain name. Labelled per distinct (name,
+    config) pair, so a million rows hold references to a few label strings.
     """
-    labels = pd.Series(trials[name_col].astype(str).to_numpy(), index=trials.index, dtype=object)
-    for name, g in trials.groupby(name_col, sort=True):
-        g = g[g[config_col] != unknown]
-        distinct = sorted(set(g[config_col]))
-        if len(distinct) > 1:
-            labels_of = variant_labels(str(name), [json.loads(c) for c in distinct])
-            named = dict(zip(distinct, labels_of, strict=True))
-            labels[g.index] = g[config_col].map(named)
-    return labels
+    # factorized as they are (a missing value is one more value), the uniques made str:
+    # ``astype(str)`` first would copy a million JSON strings
+    name_codes, names = pd.factorize(trials[name_col], use_na_sentinel=False)
+    config_codes, configs = pd.factorize(trials[config_col], use_na_sentinel=False)
+    width = max(len(configs), 1)
+    pairs, inverse = np.unique(name_codes.astype(np.int64) * width + config_codes,
+                               return_inverse=True)
+    labels = np.empty(len(pairs), dtype=object)
+    for n in np.unique(pairs // width):
+        mine = np.flatnonzero(pairs // width == n)
+        own = {i: str(configs[pairs[i] % width]) for i in mine}
+        distinct = sorted({c for c in own.values() if c != unknown})
+        named = (dict(zip(distinct, variant_labels(str(names[n]),
+                                                   [json.loads(c) for c in distinct]),
+                          strict=True))
+                 if len(distinct) > 1 else {})
+        for i, config in own.items():
+            labels[i] = named.get(config, str(names[n]))
+    return pd.Series(labels[inverse.reshape(-1)], index=trials.index, dtype=object)
+
+
+def _sorted_in_place(t: pd.DataFrame) -> pd.DataFrame:
+    """``t`` in SORT_KEY order (stable, missing values last, as ``sort_values``), column by
+    column, so sorting a million rows holds one extra column, not a copy of the table."""
+    order = np.arange(len(t))
+    for column in reversed(SORT_KEY):  # stable sorts, the least significant key first
+        codes, uniques = pd.factorize(t[column].to_numpy()[order], sort=True)
+        codes[codes < 0] = len(uniques)
+        order = order[np.argsort(codes, kind="stable")]
+    if not np.array_equal(order, np.arange(len(t))):
+        for column in t.columns:
+            t[column] = t[column].array.take(order)
+    return t.reset_index(drop=True)
 
 
 def prepare(trials: pd.DataFrame, env_configs: Mapping[str, str] | None = None,
@@ -75,15 +102,20 @@ def prepare(trials: pd.DataFrame, env_configs: Mapping[str, str] | None = None,
     jobs = t["job"].astype(str) if "job" in t else pd.Series("", index=t.index)
     known = dict(env_configs or {})
     codes, names = pd.factorize(jobs)  # few jobs, many rows
-    t["env_config"] = np.array([known.get(j, "{}") for j in names], dtype=object)[codes]
+    values = [known.get(j, "{}") for j in names]
+    configs = list(dict.fromkeys(values))
+    # a categorical: pandas would store a string column as a copy of the string per row
+    t["env_config"] = pd.Categorical.from_codes(
+        np.array([configs.index(v) for v in values], dtype=np.int32)[codes], configs)
     t["planner_params"] = t["planner_params"].fillna("{}").astype(str)
     t["env"] = _label_column(t, "env_name", "env_config", unknown="{}")
     t["planner"] = _label_column(t, "planner_name", "planner_params")
-    t["env_kind"] = t["env_kind"].astype(object).where(t["env_kind"].notna(), None)
-    kinds = t.groupby("env")["env_kind"].agg(lambda s: next((k for k in s if k), "static"))
-    t["env_kind"] = t["env"].map(kinds)
+    given = t.loc[t["env_kind"].notna() & (t["env_kind"] != ""), ["env", "env_kind"]]
+    kinds = dict(given.drop_duplicates("env").itertuples(index=False))  # each env's first
+    t["env_kind"] = np.array([kinds.get(e, "static") for e in pd.unique(t["env"])],
+                             dtype=object)[pd.factorize(t["env"])[0]]
     t["success"] = t["success"].fillna(False).astype(bool)
     t["measured"] = measured(t)
-    return t.sort_values(SORT_KEY, kind="stable").reset_index(drop=True)
+    return _sorted_in_place(t)
 
 

@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from pathbench.analysis import stats
+from pathbench.analysis.identity import COLUMNS as COLUMNS_PREPARED
 from pathbench.analysis.metrics import has_values, metric_values
 from pathbench.analysis.render import Table
 
@@ -19,6 +20,11 @@ DYNAMIC_EXTRAS = ("local_f", "local_f1", "local_f2", "travel_f", "collisions", "
                   "waits", "min_clearance_dynamic")
 SHORT = ["env", "planner", "trials", "success_%", "mean", "std", "median", "time_median_ms",
          "time_iqr_ms", "cpu_median_ms", "failures"]  # what the end-of-run table prints
+# the trial columns a summary reads, prepare's included: the end-of-run table loads only
+# these (a third of a trial's columns; at 1M trials 1.66 GB peak was the whole table's)
+COLUMNS = (*COLUMNS_PREPARED, "length", "suboptimality", "suboptimality_anyangle", "time_s",
+           "cpu_time_s", "expansions", "iterations", *DYNAMIC_EXTRAS, "local_solves",
+           "local_first_try_collisions")
 
 
 def mean_or_nan(a: np.ndarray) -> float:

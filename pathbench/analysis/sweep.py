@@ -10,6 +10,7 @@ simulator module is imported.
 from __future__ import annotations
 
 import json
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ import pandas as pd
 
 from pathbench.analysis.identity import prepare
 from pathbench.manifest import decode_map, read_manifest
-from pathbench.results import LIST_COLUMNS, load_sweep
+from pathbench.results import LIST_COLUMNS, SCHEMA, load_sweep
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,15 +61,19 @@ def _inside(root: Path, job: str) -> Path:
 
 
 def load(directory: str | Path, with_maps: bool = True, merge: bool = False,
-         with_lists: bool = True) -> Sweep:
+         with_lists: bool = True, columns: Collection[str] | None = None) -> Sweep:
     """A sweep folder as a :class:`Sweep`; FileNotFoundError (naming it) when it holds no
     trials, ValueError when it holds several sweeps and ``merge`` is False. ``with_lists``
     False leaves out the per-trial paths and curves (``LIST_COLUMNS``), which a summary does
-    not read and which take most of the memory."""
+    not read and which take most of the memory; ``columns`` reads only those of the trial
+    schema (``results.SCHEMA``; e.g. ``summary.COLUMNS``)."""
     root = Path(directory)
     if not root.is_dir():
         raise FileNotFoundError(f"{root} is not a folder: expected a pathbench sweep or run folder")
-    raw = load_sweep(root, merge=merge, without=() if with_lists else LIST_COLUMNS)
+    without = () if with_lists else LIST_COLUMNS
+    if columns is not None:
+        without = (*without, *(c for c in SCHEMA if c not in columns))
+    raw = load_sweep(root, merge=merge, without=without)
     manifests: dict[str, dict[str, Any]] = {}
     notes: list[str] = []
     for job in sorted(raw["job"].astype(str).unique()):
