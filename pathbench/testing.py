@@ -48,7 +48,7 @@ import os
 import pickle
 import subprocess
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -108,8 +108,10 @@ def _fail(name: str, prop: str, message: str) -> ContractError:
     return ContractError(f"planner {name!r} breaks the contract: {prop}: {message}")
 
 
-def check_planner(name: str, seed: int = 0, fresh_process: bool = True) -> ContractReport:
-    """Check the planner registered under ``name`` (its defaults) against the planner contract.
+def check_planner(name: str, seed: int = 0, fresh_process: bool = True,
+                  params: Mapping[str, Any] | None = None) -> ContractReport:
+    """Check the planner registered under ``name`` (its defaults, or these ``params``: e.g. a
+    shorter time budget for an anytime planner) against the planner contract.
 
     Returns a :class:`ContractReport`; raises :class:`ContractError` on the first broken
     property. ``seed`` is the rng seed of every plan; ``fresh_process`` also replays the
@@ -127,9 +129,10 @@ def check_planner(name: str, seed: int = 0, fresh_process: bool = True) -> Contr
         reason = f"unavailable: {cls.unavailable}"
         return ContractReport(name, (), {prop: reason for prop in PROPERTIES})
     try:
-        planner = cls()
+        planner = cls(**dict(params or {}))
     except Exception as exc:
-        raise _fail(name, "defaults", f"{cls.__name__}() raised {exc!r}") from exc
+        raise _fail(name, "defaults", f"{cls.__name__}(**{dict(params or {})}) raised "
+                                      f"{exc!r}") from exc
     check("class attributes", lambda: _check_attributes(name, cls))
     check("parameters", lambda: _check_parameters(name, cls))
     check("repr", lambda: _check_repr(name, planner))
@@ -153,7 +156,7 @@ def check_planner(name: str, seed: int = 0, fresh_process: bool = True) -> Contr
         for how, other in replays.items():
             _check_same(name, first, {q.label: _plan(name, other, q, seed) for q in QUERIES}, how)
         if fresh_process:
-            check_fresh_process([name], seed)
+            check_fresh_process([name], seed, params)
 
     check("determinism", determinism)
     if not fresh_process:
@@ -259,13 +262,15 @@ sys.stdout.buffer.write(pickle.dumps([_plan_all(p, seed) for p in planners]))
 """
 
 
-def check_fresh_process(names: Sequence[str], seed: int = 0) -> None:
+def check_fresh_process(names: Sequence[str], seed: int = 0,
+                        params: Mapping[str, Any] | None = None) -> None:
     """The determinism check across processes, for several planners in one new interpreter.
 
-    Each planner (defaults) is pickled to a new Python process on this ``sys.path``, plans
-    the static contract queries there with ``seed``, and must match the plans made here.
+    Each planner (defaults, or ``params`` for every one) is pickled to a new Python process
+    on this ``sys.path``, plans the static contract queries there with ``seed``, and must
+    match the plans made here.
     """
-    planners = [planner_class(n)() for n in names]
+    planners = [planner_class(n)(**dict(params or {})) for n in names]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
     label = ", ".join(repr(n) for n in names)
     try:

@@ -37,12 +37,29 @@ def _options(group: str) -> list[str]:
     return sorted(p.stem for p in (config_dir() / group).glob("*.yaml"))
 
 
+def test_planner_and_env_configs_are_independent():
+    """No planner config reaches into the env group or the other way round (no ``${env.``
+    interpolation, no defaults list, no global package), so every pair composes when each
+    option composes with the other group's default: the two tests below."""
+    for group, other in (("planner", "env"), ("env", "planner")):
+        for option in _options(group):
+            text = (config_dir() / group / f"{option}.yaml").read_text()
+            assert "${" + other not in text and "_global_" not in text, (group, option)
+            assert "defaults:" not in text, (group, option)
+
+
 @pytest.mark.parametrize("planner", _options("planner"))
-@pytest.mark.parametrize("env", _options("env"))
-def test_every_planner_and_env_config_composes(planner, env):
+def test_every_planner_config_composes(planner):
     with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
-        cfg = compose("config", overrides=[f"planner={planner}", f"env={env}"])
-    assert cfg.planner.get("label", cfg.planner.name) == planner and cfg.env.name == env
+        cfg = compose("config", overrides=[f"planner={planner}"])
+    assert cfg.planner.get("label", cfg.planner.name) == planner
+
+
+@pytest.mark.parametrize("env", _options("env"))
+def test_every_env_config_composes_and_passes_its_checks(env):
+    with initialize_config_dir(config_dir=str(config_dir()), version_base="1.3"):
+        cfg = compose("config", overrides=[f"env={env}"])
+    assert cfg.env.name == env
     from pathbench.envs import SOURCES
     from pathbench.settings.env import SOURCE_KEYS, check_env
 

@@ -27,7 +27,10 @@ def test_registered_planner_keeps_the_contract(name: str) -> None:
                                                     "pickle", "valid paths", "no path",
                                                     "determinism"}
         pytest.skip(cls.unavailable)
-    report = check_planner(name, fresh_process=False)  # the fresh process: one test below
+    # the fresh process: one test below; an anytime planner spends its whole time budget
+    # on every query (the no-path one too), so it is checked with a quarter of its default
+    quick = {"time_limit_s": 0.25} if "time_limit_s" in cls.param_spec else {}
+    report = check_planner(name, fresh_process=False, params=quick)
     assert {"class attributes", "parameters", "repr", "pickle"} <= set(report.passed)
     if not cls.repeatable:
         assert {"valid paths", "no path"} <= set(report.passed)
