@@ -11,6 +11,9 @@ from __future__ import annotations
 import importlib
 import os
 import pkgutil
+import subprocess
+import sys
+from collections.abc import Sequence
 from typing import Any
 
 # Wall seconds per kernel compiled, cold cache minus warm cache, on the project's 2-core
@@ -56,3 +59,47 @@ def compile_notice() -> str | None:
     seconds = len(missing) * SECONDS_PER_KERNEL
     return (f"compiling kernels (first run only, up to about {seconds:.0f} s): "
             f"{len(missing)} numba kernels are not in the cache yet; later runs load them")
+
+
+_WARM = ("import sys; from pathbench.jit_cache import warm_here; "
+         "warm_here(sys.argv[2:], shared=sys.argv[1] == 'shared')")
+
+
+def warm(planners: Sequence[str], jobs: int) -> None:
+    """Compile the kernels of ``planners`` into numba's cache in ``jobs`` fresh processes
+    side by side, each its share (``warm_here``; the first also the shared ones): a cold
+    cache then costs its compiles once, spread over the cores, instead of in whichever
+    process meets each kernel first (every worker of a pool at the same time).
+    RuntimeError naming the share when one fails."""
+    shares = [list(planners[i::jobs]) for i in range(max(1, jobs))]
+    shares = [shares[0], *(share for share in shares[1:] if share)]
+    procs = [subprocess.Popen([sys.executable, "-c", _WARM, "shared" if i == 0 else "own",
+                               *share], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              text=True) for i, share in enumerate(shares)]
+    for share, proc in zip(shares, procs, strict=True):
+        _, err = proc.communicate()
+        if proc.returncode:
+            tail = " ".join(err.strip().splitlines()[-1:])
+            raise RuntimeError(f"warming the kernels of {share} failed: {tail}")
+
+
+def warm_here(planners: Sequence[str], shared: bool = True) -> None:
+    """Compile in this process what a trial of each of ``planners`` runs: its warm-up query
+    (search, validation) and the metrics of a path; ``shared``: also the reference optima
+    and the dynamic world's kernels, which every job runs whatever its planner."""
+    import numpy as np
+
+    import pathbench as pb
+    from pathbench.metrics import compute_metrics
+
+    grid = pb.Grid(np.zeros((4, 4), dtype=bool), id="warmup")
+    for name in planners:
+        pb.make(name).warmup()
+    compute_metrics(grid, np.array([[0.5, 0.5], [3.5, 2.5]]))
+    if shared:
+        from pathbench.dynamic.travel import warm_kernels
+        from pathbench.reference import anyangle_optimum, octile_optimum
+
+        octile_optimum(grid, (0.5, 0.5), (3.5, 2.5))
+        anyangle_optimum(grid, (0.5, 0.5), (3.5, 2.5))
+        warm_kernels()

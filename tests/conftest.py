@@ -16,6 +16,19 @@ from cli_run import run_module  # noqa: E402
 DATA = Path(__file__).resolve().parent / "data"
 
 
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels() -> None:
+    """On a cold numba cache (CI's fresh clone), compile the planners' kernels first, once, in
+    a process per core (``jit_cache.warm``): otherwise each test process compiles what it
+    meets first, the workers of a ``pathbench`` command several at once."""
+    import pathbench as pb
+    from pathbench.jit_cache import compile_notice, warm
+
+    if compile_notice() is not None:
+        warm([n for n in pb.list_planners() if not pb.planner_class(n).unavailable],
+             os.cpu_count() or 1)
+
+
 @pytest.fixture(scope="session")
 def movingai_dir() -> Path:
     """The MovingAI maps and scenarios shipped with the tests."""
