@@ -141,3 +141,11 @@ def test_a_tuned_config_joins_planner_all_only_with_its_config_dir(tmp_path):
     assert "astar_mine" in with_dir[-1].split("=")[1].split(",")
     res = pathbench("list", "planners", "--config-dir", str(tmp_path / "conf"), cwd=tmp_path)
     assert re.search(r"^  astar_mine +astar with its own parameters", res.stdout, re.M)
+
+
+def test_warming_kernels_names_the_share_that_failed():
+    from pathbench.jit_cache import warm
+
+    with pytest.raises(RuntimeError, match=r"warming the kernels of \['no_such_planner'\] "
+                                           r"failed: .*no_such_planner"):
+        warm(["no_such_planner", "astar"], jobs=2)  # astar: the other share, which works
