@@ -313,17 +313,21 @@ class TrialStore:
     temp files that killed writes left and parts a compaction already holds, and checks
     each file's footer (a file that cannot be read is moved aside to
     ``NAME.corrupt-TIMESTAMP`` with a warning, and its trials run again). New records are
-    appended as a part file (``trials.parts/part-NNNNNN.parquet``, tmp + rename) at most
-    every ``flush_every_s`` seconds, so a killed job keeps what it wrote and a flush costs
-    only its new rows; flushed records are not kept in memory. On leaving, a run that added
-    parts compacts them into ``trials.parquet`` (tmp + rename, stamped with the last part it
-    holds, then the parts are deleted: a reader skips parts a compacted file holds, so no
-    row is counted twice at any moment). A run that added nothing writes nothing.
+    appended as a part file (``trials.parts/part-NNNNNN.parquet``, tmp + rename) every
+    ``flush_every_s`` seconds or ``flush_rows`` records, whichever comes first, so a killed
+    job keeps what it wrote, a flush costs only its new rows, and the records waiting for
+    one are bounded however fast trials arrive (about 8 KB each as Python dicts; at 9,000
+    cheap trials/s, 5 s of them held 350 MB); flushed records are not kept in memory. On
+    leaving, a run that added parts compacts them into ``trials.parquet`` (tmp + rename,
+    stamped with the last part it holds, then the parts are deleted: a reader skips parts a
+    compacted file holds, so no row is counted twice at any moment). A run that added
+    nothing writes nothing.
     """
 
-    def __init__(self, directory: str | os.PathLike, flush_every_s: float = 5.0):
+    def __init__(self, directory: str | os.PathLike, flush_every_s: float = 5.0,
+                 flush_rows: int = 10_000):
         self.directory = Path(directory)
-        self.flush_every_s = flush_every_s
+        self.flush_every_s, self.flush_rows = flush_every_s, flush_rows
         self._lock_fd: int | None = None
         self._new: list[Mapping[str, Any]] = []
         self._next_part = 0
@@ -418,7 +422,8 @@ class TrialStore:
         self._new.extend(records)
         self._added += len(records)
         self._added_ok += sum(r.get("status") == "ok" for r in records)
-        if time.monotonic() - self._last_flush >= self.flush_every_s:
+        if (len(self._new) >= self.flush_rows
+                or time.monotonic() - self._last_flush >= self.flush_every_s):
             self.flush()
 
     def frame(self, columns: Sequence[str] | None = None) -> pd.DataFrame:

@@ -44,6 +44,17 @@ def trials_of(directory) -> list[int]:
     return sorted(read_trials(directory)["trial"].tolist())
 
 
+def test_a_flush_comes_every_flush_rows_records_however_fast_they_arrive(tmp_path):
+    """Records arriving faster than the flush interval do not pile up in memory."""
+    with TrialStore(tmp_path, flush_every_s=float("inf"), flush_rows=3) as store:
+        for i in range(0, 8, 2):
+            store.add([record(i), record(i + 1)])
+        sizes = [len(read_trials(p)) for p in
+                 sorted((tmp_path / PARTS_DIR).glob("part-*.parquet"))]
+        assert sizes == [4, 4] and store._new == []  # a flush once 3 or more were waiting
+    assert trials_of(tmp_path) == list(range(8))
+
+
 def test_flushes_append_parts_and_the_end_compacts_them(tmp_path):
     with TrialStore(tmp_path, flush_every_s=0.0) as store:
         store.add([record(0)])
