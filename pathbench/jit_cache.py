@@ -4,6 +4,8 @@ Every kernel is ``@njit(cache=True)``: the first run on a machine (or after an u
 compiles them, which takes far longer than the planning itself; later runs load them from
 numba's cache. ``compile_notice`` says so before the first compile, with an estimate from
 ``SECONDS_PER_KERNEL`` (measured by benchmarks/bench_compile.py, docs/benchmarks.md).
+``warm`` compiles the planners' kernels ahead, in a process per core (the test session does
+on a cold cache).
 """
 
 from __future__ import annotations
