@@ -102,7 +102,7 @@ def done_check(jobs: int, rows: int, before: str | None) -> float:
 
         start = time.perf_counter()
         if before is None:
-            _recorded_elsewhere(sweep, sweep / "0", "c0")
+            _recorded_elsewhere(sweep, sweep / "0", "c0", "")  # (no env digests written)
         else:
             old = _results(before)
             old.done_keys(old.load_sweep(sweep, exclude=sweep / "0"))
@@ -236,7 +236,8 @@ def sweep(jobs: int, trials: int, keep: Path | None) -> None:
             t = time.perf_counter()
             with TrialStore(folder) as store:
                 store.keys()
-                _recorded_elsewhere(root, folder, read_identity(folder)["config_id"])
+                identity = read_identity(folder)
+                _recorded_elsewhere(root, folder, identity["config_id"], identity["env_digest"])
             checks.append(time.perf_counter() - t)
             t = time.perf_counter()
             _done_check_before(root, folder)

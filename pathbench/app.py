@@ -145,7 +145,8 @@ def trials_left(job: JobTrials, held: ResumeKeys, out_dir: Path,
     sweep with the same configuration holds either (the resume rule)."""
     todo = job.missing(held)
     if any(len(t) for t in todo):  # only then look for them in the sweep's other jobs
-        todo = job.missing(held | _recorded_elsewhere(sweep_dir, out_dir, job))
+        todo = job.missing(held | _recorded_elsewhere(sweep_dir, out_dir, job.config_id,
+                                                      job.env_digest))
     return todo
 
 
@@ -190,10 +191,11 @@ def _job_line(job: JobTrials, store: TrialStore, left: int) -> str:
             f"recorded; {ok}/{rows} ok -> {store.directory / TRIALS_FILE}")
 
 
-def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, job: JobTrials) -> ResumeKeys:
-    """Resume keys other job folders of the sweep with ``job``'s configuration and env
-    content hold (a re-ordered multirun gives a job another folder); reads each folder's
-    identity file and only the key columns of those with the same configuration."""
+def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, config_id: str,
+                        env_digest: str) -> ResumeKeys:
+    """Resume keys other job folders of the sweep with this configuration and env content
+    hold (a re-ordered multirun gives a job another folder); reads each folder's identity
+    file and only the key columns of those with the same configuration."""
     keys = ResumeKeys()
     if sweep_dir is None or not sweep_dir.exists():
         return keys
@@ -204,7 +206,7 @@ def _recorded_elsewhere(sweep_dir: Path | None, out_dir: Path, job: JobTrials) -
             continue
         try:
             identity = read_identity(folder)
-            if identity["config_id"] != job.config_id or not same_env(identity, job.env_digest):
+            if identity["config_id"] != config_id or not same_env(identity, env_digest):
                 continue
             keys |= resume_keys(folder)
         except SchemaVersionError:
