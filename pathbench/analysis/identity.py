@@ -58,10 +58,10 @@ def _label_column(trials: pd.DataFrame, name_col: str, config_col: str,
     width = max(len(configs), 1)
     pairs, inverse = np.unique(name_codes.astype(np.int64) * width + config_codes,
                                return_inverse=True)
+    owner = pairs // width  # each pair's name
     labels = np.empty(len(pairs), dtype=object)
-    for n in np.unique(pairs // width):
-        mine = np.flatnonzero(pairs // width == n)
-        own = {i: str(configs[pairs[i] % width]) for i in mine}
+    for n in np.unique(owner):
+        own = {i: str(configs[pairs[i] % width]) for i in np.flatnonzero(owner == n)}
         distinct = sorted({c for c in own.values() if c != unknown})
         named = (dict(zip(distinct, variant_labels(str(names[n]),
                                                    [json.loads(c) for c in distinct]),
